@@ -1,0 +1,10 @@
+# pointing_app: wiring (threads, queues, signals, sd_notify); pointingd and pointingctl.
+add_library(pointing_app daemon.cpp pipeline.cpp rt_loop.cpp sd_notify.cpp)
+target_link_libraries(pointing_app PUBLIC pointing_common pointing_samples pointing_config pointing_status
+                                          spdlog::spdlog fmt::fmt nlohmann_json::nlohmann_json)
+
+add_executable(pointingd pointingd_main.cpp)
+target_link_libraries(pointingd PRIVATE pointing_app)
+
+add_executable(pointingctl pointingctl_main.cpp)
+target_link_libraries(pointingctl PRIVATE pointing_options nlohmann_json::nlohmann_json)

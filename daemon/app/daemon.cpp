@@ -1,0 +1,238 @@
+#include "daemon/app/daemon.hpp"
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <cmath>
+
+#include "daemon/app/version.hpp"
+#include "daemon/common/mono_clock.hpp"
+
+namespace pointing::app {
+
+namespace {
+nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
+nlohmann::json summary_us(const PercentileSummary& s) {
+  if (s.samples == 0) return nullptr;
+  return {{"p50_us", static_cast<double>(s.p50_ns) / 1e3},
+          {"p99_us", static_cast<double>(s.p99_ns) / 1e3},
+          {"max_us", static_cast<double>(s.max_ns) / 1e3},
+          {"lifetime_max_us", static_cast<double>(s.lifetime_max_ns) / 1e3},
+          {"samples", s.samples}};
+}
+}  // namespace
+
+Daemon::Daemon(config::DaemonConfig config)
+    : config_(std::move(config)),
+      signals_(io_),
+      watchdog_timer_(io_),
+      status_line_timer_(io_),
+      queues_(std::make_unique<PipelineQueues>()),
+      pipeline_(std::make_unique<Pipeline>(*queues_)),
+      rt_loop_(RtLoopSettings{config_.daemon.loop_rate_hz, config_.daemon.rt_priority, config_.daemon.rt_cpu}),
+      status_server_(io_, status::StatusServerSettings{config_.daemon.socket_path, config_.daemon.socket_mode,
+                                                       config_.daemon.max_clients, 4096,
+                                                       config_.daemon.client_idle_timeout_s}) {}
+
+Daemon::~Daemon() { rt_loop_.stop(); }
+
+nlohmann::json Daemon::status_json() {
+  using nlohmann::json;
+  PipelineSnapshot s;
+  const bool have = pipeline_->snapshot(s);
+  LoopTiming t;
+  const bool have_timing = rt_loop_.timing(t);
+  json j;
+  j["ok"] = true;
+  j["version"] = kVersion;
+  j["uptime_s"] = ns_to_s(mono_now_ns() - start_mono_ns_);
+  j["config_file"] = config_.source_file;
+  j["algorithms"] = config_.daemon.algorithms == config::Algorithms::paper ? "paper" : "ours";
+  j["state"] = have ? json(s.state) : json();
+  j["time_source"] = nullptr;
+  j["gps_fix"] = nullptr;
+  j["attitude"] = have ? json{{"boresight_az_deg", number_or_null(s.boresight_az_deg)},
+                              {"boresight_el_deg", number_or_null(s.boresight_el_deg)},
+                              {"base_tilt_deg", number_or_null(s.base_tilt_deg)},
+                              {"sigma_heading_deg", number_or_null(s.sigma_heading_deg)},
+                              {"sigma_tilt_deg", number_or_null(s.sigma_tilt_deg)},
+                              {"declination_deg", number_or_null(s.declination_deg)}}
+                       : json();
+  j["target"] = (have && s.target_name[0]) ? json{{"name", s.target_name},
+                                                  {"az_deg", number_or_null(s.target_az_deg)},
+                                                  {"el_deg", number_or_null(s.target_el_deg)},
+                                                  {"az_rate_dps", number_or_null(s.target_az_rate_dps)},
+                                                  {"el_rate_dps", number_or_null(s.target_el_rate_dps)}}
+                                           : json();
+  j["errors"] = have ? json{{"pointing_error_deg", number_or_null(s.error_deg)}} : json();
+  j["joints"] = have ? json{{"az_joint_deg", number_or_null(s.az_joint_deg)},
+                            {"el_joint_deg", number_or_null(s.el_joint_deg)},
+                            {"az_command_rate_dps", number_or_null(s.az_command_rate_dps)},
+                            {"el_command_deg", number_or_null(s.el_command_deg)}}
+                     : json();
+  json loop;
+  loop["rate_hz"] = config_.daemon.loop_rate_hz;
+  loop["realtime"] = rt_loop_.realtime();
+  loop["rt_refusal"] = rt_loop_.rt_refusal().empty() ? json() : json(rt_loop_.rt_refusal());
+  loop["memory_locked"] = memory_lock_refusal_.empty();
+  if (!memory_lock_refusal_.empty()) loop["memory_lock_refusal"] = memory_lock_refusal_;
+  if (have_timing) {
+    loop["ticks"] = t.ticks;
+    loop["overruns"] = t.overruns;
+    loop["missed_periods"] = t.missed_periods;
+    loop["period"] = summary_us(t.period);
+    loop["compute"] = summary_us(t.compute);
+    loop["latency"] = summary_us(t.latency);
+    loop["lateness"] = summary_us(t.lateness);
+  }
+  j["loop"] = loop;
+  const auto& c = status_server_.counters();
+  json faults;
+  faults["queues"] = {{"commands_dropped", queues_->commands.dropped()},
+                      {"imu_dropped", queues_->imu.dropped()},
+                      {"mag_dropped", queues_->mag.dropped()},
+                      {"gps_dropped", queues_->gps.dropped()},
+                      {"az_state_dropped", queues_->az_state.dropped()},
+                      {"az_commands_dropped", queues_->az_commands.dropped()},
+                      {"el_commands_dropped", queues_->el_commands.dropped()}};
+  faults["status_socket"] = {{"requests", c.requests},           {"oversized", c.oversized},
+                             {"bad_json", c.bad_json},           {"unknown_command", c.unknown_command},
+                             {"rejected_too_many", c.rejected_too_many}, {"dropped_idle", c.dropped_idle},
+                             {"dropped_flood", c.dropped_flood}, {"dropped_slow_reader", c.dropped_slow_reader},
+                             {"clients", c.clients}};
+  j["faults"] = faults;
+  j["samples"] = have ? json{{"imu", s.imu_samples}, {"mag", s.mag_samples}, {"gps", s.gps_fixes},
+                             {"servo", s.servo_states}, {"operator_commands", s.operator_commands}}
+                      : json();
+  return j;
+}
+
+void Daemon::register_commands() {
+  status_server_.add_command("status", [this](const nlohmann::json&) { return status_json(); });
+  status_server_.add_command("ping", [](const nlohmann::json&) { return nlohmann::json{{"ok", true}}; });
+  auto push = [this](OperatorCommand cmd) {
+    cmd.t_mono_ns = mono_now_ns();
+    if (!queues_->commands.push(cmd)) throw std::invalid_argument("command queue full; try again");
+    return nlohmann::json{{"ok", true}};
+  };
+  status_server_.add_command("stow", [push](const nlohmann::json&) { return push({OperatorCommandKind::stow}); });
+  status_server_.add_command("hold", [push](const nlohmann::json&) { return push({OperatorCommandKind::hold}); });
+  status_server_.add_command("resume", [push](const nlohmann::json&) { return push({OperatorCommandKind::resume}); });
+  status_server_.add_command("calibrate", [push](const nlohmann::json& r) {
+    const std::string what = r.value("sensor", std::string("magnetometer"));
+    if (what != "magnetometer") throw std::invalid_argument("calibrate: \"sensor\" must be \"magnetometer\"");
+    return push({OperatorCommandKind::calibrate_magnetometer});
+  });
+  status_server_.add_command("target", [push](const nlohmann::json& r) {
+    auto az = r.find("az_deg"), el = r.find("el_deg");
+    if (az == r.end() || el == r.end() || !az->is_number() || !el->is_number()) {
+      throw std::invalid_argument("target: needs numbers \"az_deg\" (0..360) and \"el_deg\" (0..85)");
+    }
+    const double a = az->get<double>(), e = el->get<double>();
+    if (!(a >= 0 && a < 360) || !(e >= 0 && e <= 85)) {
+      throw std::invalid_argument("target: az_deg must be in [0, 360) and el_deg in [0, 85]");
+    }
+    OperatorCommand cmd{OperatorCommandKind::target_azel};
+    cmd.az_deg = a;
+    cmd.el_deg = e;
+    return push(cmd);
+  });
+}
+
+void Daemon::install_signals() {
+  signals_.add(SIGTERM);
+  signals_.add(SIGINT);
+  signals_.add(SIGHUP);
+  signals_.async_wait([this](const boost::system::error_code& ec, int sig) {
+    if (ec) return;
+    if (sig == SIGHUP) {
+      spdlog::info("SIGHUP: reopening log files");
+      install_signals();
+      return;
+    }
+    begin_shutdown(sig == SIGTERM ? "SIGTERM" : "SIGINT");
+  });
+}
+
+void Daemon::begin_shutdown(const char* why) {
+  if (shutting_down_) return;
+  shutting_down_ = true;
+  spdlog::info("{}: stopping", why);
+  notifier_.send("STOPPING=1");
+  rt_loop_.stop();  // at most one period
+  // Safe stop of the actuators and the logger flush come here as those layers land.
+  status_server_.stop();
+  watchdog_timer_.cancel();
+  status_line_timer_.cancel();
+  signals_.cancel();
+  io_.stop();
+}
+
+void Daemon::arm_watchdog() {
+  const std::int64_t period_ns = notifier_.watchdog_period_ns();
+  if (period_ns <= 0) return;
+  watchdog_timer_.expires_after(std::chrono::nanoseconds(period_ns / 2));
+  watchdog_timer_.async_wait([this](const boost::system::error_code& ec) {
+    if (ec || shutting_down_) return;
+    // Stroke only while the RT loop ticks: a stuck loop lets systemd restart us.
+    const std::uint64_t hb = rt_loop_.heartbeat();
+    if (hb != last_heartbeat_) notifier_.send("WATCHDOG=1");
+    last_heartbeat_ = hb;
+    arm_watchdog();
+  });
+}
+
+void Daemon::arm_status_line() {
+  status_line_timer_.expires_after(std::chrono::seconds(2));
+  status_line_timer_.async_wait([this](const boost::system::error_code& ec) {
+    if (ec || shutting_down_) return;
+    PipelineSnapshot s;
+    LoopTiming t;
+    std::string line = "STATUS=";
+    if (pipeline_->snapshot(s)) line += fmt::format("state {}", s.state);
+    if (rt_loop_.timing(t)) {
+      line += fmt::format(", loop {:.0f} Hz p99 {:.0f} us, overruns {}{}", t.rate_hz,
+                          static_cast<double>(t.period.p99_ns) / 1e3, t.overruns, t.realtime ? "" : " (NOT real-time)");
+    }
+    notifier_.send(line);
+    arm_status_line();
+  });
+}
+
+int Daemon::run() {
+  start_mono_ns_ = mono_now_ns();
+  spdlog::info("pointingd {} starting with {} (algorithms: {})", kVersion, config_.source_file,
+               config_.daemon.algorithms == config::Algorithms::paper ? "paper baseline" : "ours");
+  if (config_.daemon.lock_memory) {
+    memory_lock_refusal_ = lock_process_memory();
+    if (!memory_lock_refusal_.empty()) spdlog::warn("{}", memory_lock_refusal_);
+  }
+  register_commands();
+  if (auto r = status_server_.start(); !r) {
+    spdlog::error("{}", r.error());
+    return 1;
+  }
+  install_signals();
+  if (auto r = rt_loop_.start(*pipeline_); !r) {
+    spdlog::error("{}", r.error());
+    return 1;
+  }
+  if (!rt_loop_.realtime()) {
+    spdlog::warn("*** RUNNING WITHOUT REAL-TIME SCHEDULING: {} — loop timing will suffer ***", rt_loop_.rt_refusal());
+  } else {
+    spdlog::info("RT loop at {} Hz, SCHED_FIFO priority {}", config_.daemon.loop_rate_hz, config_.daemon.rt_priority);
+  }
+  notifier_.send(fmt::format("READY=1\nSTATUS=running, RT loop at {} Hz{}", config_.daemon.loop_rate_hz,
+                             rt_loop_.realtime() ? "" : " (NOT real-time)"));
+  last_heartbeat_ = rt_loop_.heartbeat();
+  arm_watchdog();
+  arm_status_line();
+  spdlog::info("status socket {}", status_server_.path());
+  io_.run();
+  rt_loop_.stop();
+  spdlog::info("stopped");
+  return exit_code_;
+}
+
+}  // namespace pointing::app

@@ -1,0 +1,51 @@
+#pragma once
+// Wiring only (DESIGN.md daemon/app): config → drivers → threads → queues; signals; sd_notify.
+// The I/O thread is the thread that calls run(): it owns the io_context (device I/O, timers, the
+// status socket, signals). The RT thread is RtLoop; the logger thread belongs to telemetry.
+#include <boost/asio/io_context.hpp>
+#include <boost/asio/signal_set.hpp>
+#include <boost/asio/steady_timer.hpp>
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "daemon/app/pipeline.hpp"
+#include "daemon/app/rt_loop.hpp"
+#include "daemon/app/sd_notify.hpp"
+#include "daemon/config/daemon_config.hpp"
+#include "daemon/status/status_server.hpp"
+
+namespace pointing::app {
+
+class Daemon {
+ public:
+  explicit Daemon(config::DaemonConfig config);
+  ~Daemon();
+  // Runs until SIGTERM/SIGINT; returns the process exit code.
+  int run();
+  nlohmann::json status_json();
+
+ private:
+  void install_signals();
+  void begin_shutdown(const char* why);
+  void arm_watchdog();
+  void arm_status_line();
+  void register_commands();
+
+  config::DaemonConfig config_;
+  boost::asio::io_context io_;
+  boost::asio::signal_set signals_;
+  boost::asio::steady_timer watchdog_timer_;
+  boost::asio::steady_timer status_line_timer_;
+  SdNotifier notifier_;
+  std::unique_ptr<PipelineQueues> queues_;
+  std::unique_ptr<Pipeline> pipeline_;
+  RtLoop rt_loop_;
+  status::StatusServer status_server_;
+  std::int64_t start_mono_ns_ = 0;
+  std::uint64_t last_heartbeat_ = 0;
+  std::string memory_lock_refusal_;
+  bool shutting_down_ = false;
+  int exit_code_ = 0;
+};
+
+}  // namespace pointing::app

@@ -1,0 +1,42 @@
+#pragma once
+// What the RT pipeline publishes for status each tick (via Seqlock). Trivially copyable; a value
+// that is not produced is NaN (or an invalid flag) and appears as null in the status JSON —
+// never invented.
+#include <cstdint>
+#include <limits>
+
+namespace pointing::app {
+
+constexpr double kNotProduced = std::numeric_limits<double>::quiet_NaN();
+
+struct PipelineSnapshot {
+  std::int64_t t_mono_ns = 0;
+  std::uint64_t tick = 0;
+  char state[16] = "init";
+  std::uint64_t operator_commands = 0;
+  std::uint64_t imu_samples = 0;
+  std::uint64_t mag_samples = 0;
+  std::uint64_t gps_fixes = 0;
+  std::uint64_t servo_states = 0;
+  // Attitude of the boresight (elevation frame), degrees.
+  double boresight_az_deg = kNotProduced;
+  double boresight_el_deg = kNotProduced;
+  double base_tilt_deg = kNotProduced;
+  double sigma_heading_deg = kNotProduced;
+  double sigma_tilt_deg = kNotProduced;
+  double declination_deg = kNotProduced;
+  // Target and error.
+  char target_name[32] = "";
+  double target_az_deg = kNotProduced;
+  double target_el_deg = kNotProduced;
+  double target_az_rate_dps = kNotProduced;
+  double target_el_rate_dps = kNotProduced;
+  double error_deg = kNotProduced;
+  // Joints and commands.
+  double az_joint_deg = kNotProduced;
+  double el_joint_deg = kNotProduced;
+  double az_command_rate_dps = kNotProduced;
+  double el_command_deg = kNotProduced;
+};
+
+}  // namespace pointing::app

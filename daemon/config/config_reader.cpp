@@ -1,0 +1,294 @@
+#include "daemon/config/config_reader.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <toml++/toml.h>
+
+namespace pointing::config {
+
+void ConfigErrors::add(int line, int column, std::string_view key, std::string_view message) {
+  if (line > 0) {
+    messages_.push_back(fmt::format("{}:{}:{}: {}: {}", file_, line, column, key, message));
+  } else {
+    messages_.push_back(fmt::format("{}: {}: {}", file_, key, message));
+  }
+}
+
+std::string ConfigErrors::joined() const {
+  std::string out;
+  for (const auto& m : messages_) {
+    out += m;
+    out += '\n';
+  }
+  return out;
+}
+
+namespace {
+std::string_view type_name(const toml::node& n) {
+  switch (n.type()) {
+    case toml::node_type::table: return "a table";
+    case toml::node_type::array: return "an array";
+    case toml::node_type::string: return "a string";
+    case toml::node_type::integer: return "an integer";
+    case toml::node_type::floating_point: return "a float";
+    case toml::node_type::boolean: return "a boolean";
+    case toml::node_type::date: return "a date";
+    case toml::node_type::time: return "a time";
+    case toml::node_type::date_time: return "a date-time";
+    default: return "nothing";
+  }
+}
+std::string describe(const toml::node& n) {
+  if (auto s = n.as_string()) return fmt::format("\"{}\"", s->get());
+  if (auto i = n.as_integer()) return fmt::format("{}", i->get());
+  if (auto f = n.as_floating_point()) return fmt::format("{}", f->get());
+  if (auto b = n.as_boolean()) return b->get() ? "true" : "false";
+  return std::string(type_name(n));
+}
+int line_of(const toml::node& n) { return static_cast<int>(n.source().begin.line); }
+int column_of(const toml::node& n) { return static_cast<int>(n.source().begin.column); }
+}  // namespace
+
+Section::Section(const toml::table* table, std::string path, ConfigErrors* errors)
+    : table_(table), path_(std::move(path)), errors_(errors) {}
+Section::Section(Section&&) noexcept = default;
+Section& Section::operator=(Section&&) noexcept = default;
+Section::~Section() = default;
+
+std::string Section::full_key(std::string_view key) const {
+  return path_.empty() ? std::string(key) : fmt::format("{}.{}", path_, key);
+}
+
+bool Section::has(std::string_view key) const { return table_ && table_->contains(key); }
+
+const toml::node* Section::lookup(std::string_view key) {
+  if (!table_) return nullptr;
+  const toml::node* n = table_->get(key);
+  if (n) used_.emplace_back(key);
+  return n;
+}
+
+void Section::type_error(std::string_view key, const toml::node& n, std::string_view expected) {
+  errors_->add(line_of(n), column_of(n), full_key(key),
+               fmt::format("expected {}, got {} ({})", expected, type_name(n), describe(n)));
+}
+
+void Section::range_error(std::string_view key, const toml::node& n, std::string_view allowed) {
+  errors_->add(line_of(n), column_of(n), full_key(key), fmt::format("{} is out of range; allowed: {}", describe(n), allowed));
+}
+
+void Section::error(std::string_view key, std::string_view message) {
+  const toml::node* n = table_ ? table_->get(key) : nullptr;
+  errors_->add(n ? line_of(*n) : 0, n ? column_of(*n) : 0, full_key(key), message);
+}
+
+double Section::number(std::string_view key, double def, double min, double max) {
+  auto v = optional_number(key, min, max);
+  return v ? *v : def;
+}
+
+std::optional<double> Section::optional_number(std::string_view key, double min, double max) {
+  const toml::node* n = lookup(key);
+  if (!n) return std::nullopt;
+  double v = 0;
+  if (auto f = n->as_floating_point()) {
+    v = f->get();
+  } else if (auto i = n->as_integer()) {
+    v = static_cast<double>(i->get());
+  } else {
+    type_error(key, *n, "a number");
+    return std::nullopt;
+  }
+  if (!std::isfinite(v) || v < min || v > max) {
+    range_error(key, *n, fmt::format("{} .. {}", min, max));
+    return std::nullopt;
+  }
+  return v;
+}
+
+double Section::required_number(std::string_view key, double min, double max) {
+  if (!has(key)) {
+    error(key, fmt::format("is required (a number, {} .. {})", min, max));
+    return min;
+  }
+  return number(key, min, min, max);
+}
+
+std::int64_t Section::integer(std::string_view key, std::int64_t def, std::int64_t min, std::int64_t max) {
+  const toml::node* n = lookup(key);
+  if (!n) return def;
+  auto i = n->as_integer();
+  if (!i) {
+    type_error(key, *n, "an integer");
+    return def;
+  }
+  if (i->get() < min || i->get() > max) {
+    range_error(key, *n, fmt::format("{} .. {}", min, max));
+    return def;
+  }
+  return i->get();
+}
+
+bool Section::boolean(std::string_view key, bool def) {
+  const toml::node* n = lookup(key);
+  if (!n) return def;
+  auto b = n->as_boolean();
+  if (!b) {
+    type_error(key, *n, "true or false");
+    return def;
+  }
+  return b->get();
+}
+
+std::optional<std::string> Section::optional_string(std::string_view key) {
+  const toml::node* n = lookup(key);
+  if (!n) return std::nullopt;
+  auto s = n->as_string();
+  if (!s) {
+    type_error(key, *n, "a string");
+    return std::nullopt;
+  }
+  return s->get();
+}
+
+std::string Section::string(std::string_view key, std::string_view def) {
+  auto s = optional_string(key);
+  return s ? *s : std::string(def);
+}
+
+std::string Section::required_string(std::string_view key) {
+  if (!has(key)) {
+    error(key, "is required (a string)");
+    return {};
+  }
+  return string(key, "");
+}
+
+std::string Section::choice(std::string_view key, std::string_view def,
+                            std::initializer_list<std::string_view> allowed) {
+  const toml::node* n = table_ ? table_->get(key) : nullptr;
+  std::string v = string(key, def);
+  if (n && n->is_string() && std::find(allowed.begin(), allowed.end(), v) == allowed.end()) {
+    std::string list;
+    for (auto a : allowed) list += fmt::format("{}\"{}\"", list.empty() ? "" : ", ", a);
+    range_error(key, *n, list);
+    return std::string(def);
+  }
+  return v;
+}
+
+std::vector<double> Section::numbers(std::string_view key, const std::vector<double>& def, std::size_t count) {
+  const toml::node* n = lookup(key);
+  if (!n) return def;
+  auto arr = n->as_array();
+  if (!arr) {
+    type_error(key, *n, fmt::format("an array of {} numbers", count));
+    return def;
+  }
+  std::vector<double> out;
+  // Accept a flat array or an array of rows (a matrix written as [[..],[..],[..]]).
+  for (const auto& el : *arr) {
+    if (auto row = el.as_array()) {
+      for (const auto& x : *row) {
+        if (auto f = x.as_floating_point()) out.push_back(f->get());
+        else if (auto i = x.as_integer()) out.push_back(static_cast<double>(i->get()));
+        else { type_error(key, x, "a number"); return def; }
+      }
+    } else if (auto f = el.as_floating_point()) {
+      out.push_back(f->get());
+    } else if (auto i = el.as_integer()) {
+      out.push_back(static_cast<double>(i->get()));
+    } else {
+      type_error(key, el, "a number");
+      return def;
+    }
+  }
+  if (out.size() != count) {
+    errors_->add(line_of(*n), column_of(*n), full_key(key),
+                 fmt::format("expected {} numbers, got {}", count, out.size()));
+    return def;
+  }
+  return out;
+}
+
+std::optional<std::string> Section::number_or_string(std::string_view key) {
+  const toml::node* n = lookup(key);
+  if (!n) return std::nullopt;
+  if (auto s = n->as_string()) return s->get();
+  if (auto f = n->as_floating_point()) return fmt::format("{:.17g}", f->get());
+  if (auto i = n->as_integer()) return fmt::format("{}", i->get());
+  type_error(key, *n, "a number or a string");
+  return std::nullopt;
+}
+
+Section Section::table(std::string_view key) {
+  const toml::node* n = lookup(key);
+  if (!n) return Section(nullptr, full_key(key), errors_);
+  auto t = n->as_table();
+  if (!t) {
+    type_error(key, *n, "a table");
+    return Section(nullptr, full_key(key), errors_);
+  }
+  return Section(t, full_key(key), errors_);
+}
+
+std::vector<Section> Section::array_of_tables(std::string_view key) {
+  std::vector<Section> out;
+  const toml::node* n = lookup(key);
+  if (!n) return out;
+  auto arr = n->as_array();
+  if (!arr) {
+    type_error(key, *n, "an array of tables ([[" + full_key(key) + "]])");
+    return out;
+  }
+  std::size_t i = 0;
+  for (const auto& el : *arr) {
+    auto t = el.as_table();
+    std::string p = fmt::format("{}[{}]", full_key(key), i++);
+    if (!t) {
+      errors_->add(line_of(el), column_of(el), p, fmt::format("expected a table, got {}", type_name(el)));
+      continue;
+    }
+    out.emplace_back(t, p, errors_);
+  }
+  return out;
+}
+
+void Section::finish() {
+  if (!table_) return;
+  for (const auto& [k, v] : *table_) {
+    if (std::find(used_.begin(), used_.end(), k.str()) == used_.end()) {
+      errors_->add(static_cast<int>(k.source().begin.line), static_cast<int>(k.source().begin.column),
+                   full_key(k.str()), "unknown key");
+    }
+  }
+}
+
+struct Document::Impl {
+  toml::table table;
+  bool ok = false;
+};
+
+Document::Document(const std::string& path) : impl_(std::make_unique<Impl>()), errors_(path) {
+  std::ifstream probe(path);
+  if (!probe) {
+    errors_.add(0, 0, "file", "cannot be opened (missing or unreadable)");
+    return;
+  }
+  try {
+    impl_->table = toml::parse_file(path);
+    impl_->ok = true;
+  } catch (const toml::parse_error& e) {
+    errors_.add(static_cast<int>(e.source().begin.line), static_cast<int>(e.source().begin.column), "syntax",
+                e.description());
+  }
+}
+
+Document::~Document() = default;
+
+Section Document::root() { return Section(impl_->ok ? &impl_->table : nullptr, "", &errors_); }
+
+}  // namespace pointing::config

@@ -1,0 +1,100 @@
+#pragma once
+// Typed, validated access to one TOML file (toml++). Every error names the file, line, column,
+// the full key and what is allowed; keys nobody read are reported as unknown when a section is
+// finished, so a misspelt setting is an error instead of a silently ignored one.
+#include <cstdint>
+#include <initializer_list>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace toml {
+inline namespace v3 {
+class table;
+class node;
+}  // namespace v3
+}  // namespace toml
+
+namespace pointing::config {
+
+class ConfigErrors {
+ public:
+  explicit ConfigErrors(std::string file) : file_(std::move(file)) {}
+  void add(int line, int column, std::string_view key, std::string_view message);
+  bool empty() const { return messages_.empty(); }
+  const std::vector<std::string>& messages() const { return messages_; }
+  std::string joined() const;
+  const std::string& file() const { return file_; }
+
+ private:
+  std::string file_;
+  std::vector<std::string> messages_;
+};
+
+// A view of one TOML table. Getters return the default when the key is absent and record an
+// error (returning the default) when it has the wrong type or is out of range.
+class Section {
+ public:
+  Section(const toml::table* table, std::string path, ConfigErrors* errors);
+  Section(Section&&) noexcept;
+  Section& operator=(Section&&) noexcept;
+  ~Section();
+
+  bool has(std::string_view key) const;
+  double number(std::string_view key, double def, double min, double max);
+  std::optional<double> optional_number(std::string_view key, double min, double max);
+  double required_number(std::string_view key, double min, double max);
+  std::int64_t integer(std::string_view key, std::int64_t def, std::int64_t min, std::int64_t max);
+  bool boolean(std::string_view key, bool def);
+  std::string string(std::string_view key, std::string_view def);
+  std::optional<std::string> optional_string(std::string_view key);
+  std::string required_string(std::string_view key);
+  std::string choice(std::string_view key, std::string_view def, std::initializer_list<std::string_view> allowed);
+  // A fixed-length array of numbers, e.g. a 3x3 mounting matrix flattened row-major (9).
+  std::vector<double> numbers(std::string_view key, const std::vector<double>& def, std::size_t count);
+  // A number or a string (e.g. RA in degrees or "06h45m08.9s"): returns the raw text of a string,
+  // or the number formatted with full precision; nullopt when absent.
+  std::optional<std::string> number_or_string(std::string_view key);
+
+  // Sub-tables. Absent → an empty section (all defaults).
+  Section table(std::string_view key);
+  std::vector<Section> array_of_tables(std::string_view key);
+
+  // Report an error against a key of this section (for cross-field checks).
+  void error(std::string_view key, std::string_view message);
+  // Report every key of this section nobody read. Call once, after reading.
+  void finish();
+
+  const std::string& path() const { return path_; }
+  ConfigErrors& errors() { return *errors_; }
+
+ private:
+  const toml::node* lookup(std::string_view key);
+  std::string full_key(std::string_view key) const;
+  void type_error(std::string_view key, const toml::node& n, std::string_view expected);
+  void range_error(std::string_view key, const toml::node& n, std::string_view allowed);
+
+  const toml::table* table_;
+  std::string path_;
+  ConfigErrors* errors_;
+  std::vector<std::string> used_;
+};
+
+// A parsed document: owns the toml++ tree; root() is the top-level section.
+class Document {
+ public:
+  // Parse errors (syntax, missing file) are recorded in errors() and root() is empty.
+  explicit Document(const std::string& path);
+  ~Document();
+  Section root();
+  ConfigErrors& errors() { return errors_; }
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  ConfigErrors errors_;
+};
+
+}  // namespace pointing::config

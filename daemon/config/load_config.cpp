@@ -1,0 +1,52 @@
+#include "daemon/config/load_config.hpp"
+
+#include <fmt/format.h>
+
+#include "daemon/config/config_reader.hpp"
+
+namespace pointing::config {
+namespace {
+
+void read_daemon(Section s, DaemonSettings& d) {
+  d.loop_rate_hz = s.number("loop_rate_hz", d.loop_rate_hz, 10.0, 2000.0);
+  d.rt_priority = static_cast<int>(s.integer("rt_priority", d.rt_priority, 1, 99));
+  d.rt_cpu = static_cast<int>(s.integer("rt_cpu", d.rt_cpu, -1, 1023));
+  d.lock_memory = s.boolean("lock_memory", d.lock_memory);
+  d.algorithms = s.choice("algorithms", "ours", {"ours", "paper"}) == "paper" ? Algorithms::paper : Algorithms::ours;
+  d.socket_path = s.string("socket_path", d.socket_path);
+  if (d.socket_path.empty() || d.socket_path.size() > 100) {
+    s.error("socket_path", "must be a path of 1..100 characters (sun_path limit)");
+  }
+  auto mode = s.string("socket_mode", "0660");
+  try {
+    std::size_t used = 0;
+    unsigned long m = std::stoul(mode, &used, 8);
+    if (used != mode.size() || m > 0777) throw std::invalid_argument("mode");
+    d.socket_mode = static_cast<unsigned>(m);
+  } catch (const std::exception&) {
+    s.error("socket_mode", fmt::format("\"{}\" is not an octal file mode such as \"0660\"", mode));
+  }
+  d.max_clients = static_cast<int>(s.integer("max_clients", d.max_clients, 1, 64));
+  d.client_idle_timeout_s = s.number("client_idle_timeout_s", d.client_idle_timeout_s, 0.1, 3600.0);
+  d.log_dir = s.string("log_dir", d.log_dir);
+  d.state_dir = s.string("state_dir", d.state_dir);
+  d.shutdown_timeout_s = s.number("shutdown_timeout_s", d.shutdown_timeout_s, 0.1, 10.0);
+  s.finish();
+}
+
+}  // namespace
+
+Result<DaemonConfig, std::string> load_config(const std::string& path) {
+  Document doc(path);
+  DaemonConfig cfg;
+  cfg.source_file = path;
+  if (doc.errors().empty()) {
+    Section root = doc.root();
+    read_daemon(root.table("daemon"), cfg.daemon);
+    root.finish();
+  }
+  if (!doc.errors().empty()) return Unexpected{doc.errors().joined()};
+  return cfg;
+}
+
+}  // namespace pointing::config

@@ -1,0 +1,1 @@
+pointing_add_test(NAME config_tests SOURCES config_reader_test.cpp load_config_test.cpp LIBS pointing_config)

@@ -1,0 +1,100 @@
+// Issue 2 item 3: config errors name the key, the line and what is allowed.
+#include "daemon/config/config_reader.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "tests/config/temp_file.hpp"
+
+namespace pointing::config {
+namespace {
+
+using ::testing::HasSubstr;
+
+TEST(ConfigReader, ReadsTypedValuesWithDefaults) {
+  testing::TempFile f("[a]\nx = 2.5\nn = 7\nflag = true\nname = \"imu\"\nm = [[1,0,0],[0,1,0],[0,0,1]]\n");
+  Document doc(f.path());
+  auto root = doc.root();
+  auto a = root.table("a");
+  EXPECT_DOUBLE_EQ(a.number("x", 0, 0, 10), 2.5);
+  EXPECT_DOUBLE_EQ(a.number("absent", 1.25, 0, 10), 1.25);
+  EXPECT_EQ(a.integer("n", 0, 0, 10), 7);
+  EXPECT_TRUE(a.boolean("flag", false));
+  EXPECT_EQ(a.string("name", ""), "imu");
+  EXPECT_EQ(a.numbers("m", {}, 9), (std::vector<double>{1, 0, 0, 0, 1, 0, 0, 0, 1}));
+  a.finish();
+  root.finish();
+  EXPECT_TRUE(doc.errors().empty()) << doc.errors().joined();
+}
+
+TEST(ConfigReader, WrongTypeNamesKeyLineAndExpectation) {
+  testing::TempFile f("[imu]\n\nrate_hz = \"fast\"\n");
+  Document doc(f.path());
+  auto imu = doc.root().table("imu");
+  imu.number("rate_hz", 200, 1, 1000);
+  ASSERT_EQ(doc.errors().messages().size(), 1U);
+  const auto& m = doc.errors().messages()[0];
+  EXPECT_THAT(m, HasSubstr(f.path() + ":3:"));
+  EXPECT_THAT(m, HasSubstr("imu.rate_hz"));
+  EXPECT_THAT(m, HasSubstr("expected a number, got a string (\"fast\")"));
+}
+
+TEST(ConfigReader, OutOfRangeSaysWhatIsAllowed) {
+  testing::TempFile f("[daemon]\nrt_priority = 120\n");
+  Document doc(f.path());
+  doc.root().table("daemon").integer("rt_priority", 80, 1, 99);
+  ASSERT_EQ(doc.errors().messages().size(), 1U);
+  EXPECT_THAT(doc.errors().messages()[0], HasSubstr(":2:"));
+  EXPECT_THAT(doc.errors().messages()[0], HasSubstr("daemon.rt_priority: 120 is out of range; allowed: 1 .. 99"));
+}
+
+TEST(ConfigReader, UnknownKeysAreErrorsWithTheirLine) {
+  testing::TempFile f("[daemon]\nloop_rate_hz = 200\nloop_rate = 100\n[typo_section]\nq = 1\n");
+  Document doc(f.path());
+  auto root = doc.root();
+  auto d = root.table("daemon");
+  d.number("loop_rate_hz", 200, 1, 1000);
+  d.finish();
+  root.finish();
+  ASSERT_EQ(doc.errors().messages().size(), 2U) << doc.errors().joined();
+  EXPECT_THAT(doc.errors().joined(), HasSubstr(":3:1: daemon.loop_rate: unknown key"));
+  EXPECT_THAT(doc.errors().joined(), HasSubstr(":4:"));
+  EXPECT_THAT(doc.errors().joined(), HasSubstr("typo_section: unknown key"));
+}
+
+TEST(ConfigReader, ChoiceListsAllowedValues) {
+  testing::TempFile f("source = \"carrier-pigeon\"\n");
+  Document doc(f.path());
+  EXPECT_EQ(doc.root().choice("source", "serial", {"serial", "gpsd"}), "serial");
+  EXPECT_THAT(doc.errors().joined(), HasSubstr("source: \"carrier-pigeon\" is out of range; allowed: \"serial\", \"gpsd\""));
+}
+
+TEST(ConfigReader, RequiredKeyMissing) {
+  testing::TempFile f("[site]\n");
+  Document doc(f.path());
+  doc.root().table("site").required_number("lat_deg", -90, 90);
+  EXPECT_THAT(doc.errors().joined(), HasSubstr("site.lat_deg: is required (a number, -90 .. 90)"));
+}
+
+TEST(ConfigReader, ArrayLengthChecked) {
+  testing::TempFile f("m = [1, 2, 3]\n");
+  Document doc(f.path());
+  doc.root().numbers("m", {}, 9);
+  EXPECT_THAT(doc.errors().joined(), HasSubstr("m: expected 9 numbers, got 3"));
+}
+
+TEST(ConfigReader, SyntaxErrorHasLine) {
+  testing::TempFile f("[daemon]\nloop_rate_hz = = 3\n");
+  Document doc(f.path());
+  ASSERT_FALSE(doc.errors().empty());
+  EXPECT_THAT(doc.errors().joined(), HasSubstr(f.path() + ":2:"));
+  EXPECT_THAT(doc.errors().joined(), HasSubstr("syntax"));
+}
+
+TEST(ConfigReader, MissingFileIsNamed) {
+  Document doc("/nonexistent/pointingd.toml");
+  EXPECT_THAT(doc.errors().joined(), HasSubstr("/nonexistent/pointingd.toml: file: cannot be opened"));
+}
+
+}  // namespace
+}  // namespace pointing::config

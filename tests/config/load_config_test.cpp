@@ -1,0 +1,47 @@
+// Issue 2 item 3: the daemon's config loads into typed structs; every problem is reported.
+#include "daemon/config/load_config.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+
+#include "tests/config/temp_file.hpp"
+
+namespace pointing::config {
+namespace {
+
+using ::testing::HasSubstr;
+
+TEST(LoadConfig, DefaultsWhenSectionAbsent) {
+  testing::TempFile f("");
+  auto cfg = load_config(f.path());
+  ASSERT_TRUE(cfg) << cfg.error();
+  EXPECT_DOUBLE_EQ(cfg->daemon.loop_rate_hz, 200.0);
+  EXPECT_EQ(cfg->daemon.socket_path, "/run/pointingd/status.sock");
+  EXPECT_EQ(cfg->daemon.socket_mode, 0660U);
+}
+
+TEST(LoadConfig, ReportsEveryProblemAtOnce) {
+  testing::TempFile f("[daemon]\nloop_rate_hz = 5\nsocket_mode = \"0999\"\nalgorithms = \"magic\"\nbogus = 1\n");
+  auto cfg = load_config(f.path());
+  ASSERT_FALSE(cfg);
+  EXPECT_THAT(cfg.error(), HasSubstr("daemon.loop_rate_hz: 5 is out of range"));
+  EXPECT_THAT(cfg.error(), HasSubstr("daemon.socket_mode: \"0999\" is not an octal file mode"));
+  EXPECT_THAT(cfg.error(), HasSubstr("daemon.algorithms: \"magic\" is out of range; allowed: \"ours\", \"paper\""));
+  EXPECT_THAT(cfg.error(), HasSubstr("daemon.bogus: unknown key"));
+}
+
+// The shipped configs must always validate (they are what the Pi and the bench run).
+TEST(LoadConfig, ShippedConfigsAreValid) {
+  const char* src = std::getenv("POINTING_SOURCE_DIR");
+  ASSERT_NE(src, nullptr);
+  for (const char* name : {"config/pointingd.toml", "config/bench.toml"}) {
+    const std::string path = std::string(src) + "/" + name;
+    auto cfg = load_config(path);
+    EXPECT_TRUE(cfg) << path << ":\n" << (cfg ? "" : cfg.error());
+  }
+}
+
+}  // namespace
+}  // namespace pointing::config

@@ -128,8 +128,11 @@ std::optional<GpsFix> NmeaParser::report(std::int64_t t_ns, GpsFixMode mode, boo
 std::optional<GpsFix> NmeaParser::decode_gga(const Fields& f, std::int64_t t_ns) {
   bool bad = false;
   const auto tod = opt_tod(f[1], &bad);
-  const auto pos = opt_lat_lon(f[2], f[3], f[4], f[5], &bad);
   const auto quality = opt_uint(f[6], &bad);
+  // Without a fix receivers fill the position with zeros or junk (tn200.log: "36000.0000,N"):
+  // only a fix's position is checked, and used.
+  const bool has_fix = quality.value_or(0) > 0;
+  const auto pos = has_fix ? opt_lat_lon(f[2], f[3], f[4], f[5], &bad) : std::nullopt;
   const auto sats = opt_uint(f[7], &bad);
   const auto hdop = opt_decimal(f[8], &bad);
   const auto alt_msl = opt_decimal(f[9], &bad);
@@ -152,7 +155,7 @@ std::optional<GpsFix> NmeaParser::decode_gga(const Fields& f, std::int64_t t_ns)
   // previous cycle's GSA said which.
   GpsFixMode mode = GpsFixMode::no_fix;
   const bool gsa_recent = gsa_epoch_ >= epoch_ - 1 && gsa_mode_ >= 2;
-  if (pos && quality.value_or(0) > 0 && sats.value_or(12) >= 3) {
+  if (pos && sats.value_or(12) >= 3) {
     if (!alt_msl) {
       mode = GpsFixMode::fix_2d;
     } else if (gsa_recent) {
@@ -186,9 +189,11 @@ std::optional<GpsFix> NmeaParser::decode_rmc(const Fields& f, std::int64_t t_ns)
   const auto tod = opt_tod(f[1], &bad);
   const std::string_view status = f[2];
   if (status != "A" && status != "V") bad = true;
-  const auto pos = opt_lat_lon(f[3], f[4], f[5], f[6], &bad);
-  const auto speed_kn = opt_decimal(f[7], &bad);
-  const auto track = opt_decimal(f[8], &bad);
+  // A 'V' RMC's position, speed and track are not data (see GGA); only 'A' fields are checked.
+  const bool status_a = status == "A";
+  const auto pos = status_a ? opt_lat_lon(f[3], f[4], f[5], f[6], &bad) : std::nullopt;
+  const auto speed_kn = status_a ? opt_decimal(f[7], &bad) : std::nullopt;
+  const auto track = status_a ? opt_decimal(f[8], &bad) : std::nullopt;
   std::optional<CivilDate> date;
   if (!f[9].empty()) {
     date = parse_ddmmyy(f[9]);
@@ -201,7 +206,7 @@ std::optional<GpsFix> NmeaParser::decode_rmc(const Fields& f, std::int64_t t_ns)
   ++counters_.rmc;
   // NMEA 2.3 mode indicator (absent on SiRF, HARDWARE.md §8.3): 'N' is "not valid" and dominates.
   const bool mode_says_invalid = f[12] == "N";
-  const bool valid = status == "A" && !mode_says_invalid && pos.has_value();
+  const bool valid = status_a && !mode_says_invalid && pos.has_value();
   bool utc_valid = false;
   if (tod) note_time_of_day(*tod);
   if (valid && tod && date) {  // gpsd merges RMC date + time only when status is A

@@ -1,4 +1,4 @@
 # GPS driver tests: framing, sentence decoding, real gpsd captures, gpsd itself via gpsfake.
 pointing_add_test(NAME gps_nmea_tests
-  SOURCES nmea_framer_test.cpp nmea_sentence_test.cpp
-  LIBS pointing_gps)
+  SOURCES nmea_framer_test.cpp nmea_sentence_test.cpp nmea_capture_test.cpp
+  LIBS pointing_gps nlohmann_json::nlohmann_json)

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstring>
 #include <string>
+#include <vector>
 
 #include "daemon/app/daemon.hpp"
 #include "daemon/app/version.hpp"
@@ -13,19 +14,21 @@
 namespace {
 
 constexpr const char* kUsage =
-    "usage: pointingd --config FILE [--socket PATH] [--log-dir DIR] [--state-dir DIR]\n"
+    "usage: pointingd --config FILE [--config OVERLAY...] [--socket PATH] [--log-dir DIR] [--state-dir DIR]\n"
     "       pointingd --check-config FILE\n"
     "       pointingd --version | --help\n"
     "\n"
     "Points and stabilises a 2-axis balloon gimbal (see README.md).\n"
-    "  --config FILE       TOML configuration (config/pointingd.toml on the Pi)\n"
+    "  --config FILE       TOML configuration (config/pointingd.toml on the Pi); repeat it to\n"
+    "                      overlay files: later ones merge over earlier ones, table by table\n"
     "  --socket PATH       status socket path (overrides daemon.socket_path)\n"
     "  --log-dir DIR       telemetry directory (overrides daemon.log_dir)\n"
     "  --state-dir DIR     calibration/state directory (overrides daemon.state_dir)\n"
     "  --check-config FILE validate FILE, print every problem, exit 0 if valid, 1 if not\n";
 
 struct Options {
-  std::string config, socket, log_dir, state_dir, check;
+  std::vector<std::string> configs;
+  std::string socket, log_dir, state_dir, check;
   bool version = false, help = false;
 };
 
@@ -40,7 +43,11 @@ bool parse(int argc, char** argv, Options& o, std::string& error) {
       into = argv[++i];
       return true;
     };
-    if (a == "--config") { if (!value(o.config)) return false; }
+    if (a == "--config") {
+      std::string file;
+      if (!value(file)) return false;
+      o.configs.push_back(file);
+    }
     else if (a == "--socket") { if (!value(o.socket)) return false; }
     else if (a == "--log-dir") { if (!value(o.log_dir)) return false; }
     else if (a == "--state-dir") { if (!value(o.state_dir)) return false; }
@@ -84,11 +91,11 @@ int main(int argc, char** argv) {
     std::printf("%s: valid\n", o.check.c_str());
     return 0;
   }
-  if (o.config.empty()) {
+  if (o.configs.empty()) {
     std::fprintf(stderr, "pointingd: --config FILE is required\n%s", kUsage);
     return 2;
   }
-  auto cfg = pointing::config::load_config(o.config);
+  auto cfg = pointing::config::load_config(o.configs);
   if (!cfg) {
     spdlog::error("invalid configuration:\n{}", cfg.error());
     return 1;

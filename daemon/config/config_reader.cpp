@@ -9,11 +9,12 @@
 
 namespace pointing::config {
 
-void ConfigErrors::add(int line, int column, std::string_view key, std::string_view message) {
+void ConfigErrors::add(int line, int column, std::string_view key, std::string_view message, std::string_view file) {
+  const std::string_view f = file.empty() ? std::string_view(file_) : file;
   if (line > 0) {
-    messages_.push_back(fmt::format("{}:{}:{}: {}: {}", file_, line, column, key, message));
+    messages_.push_back(fmt::format("{}:{}:{}: {}: {}", f, line, column, key, message));
   } else {
-    messages_.push_back(fmt::format("{}: {}: {}", file_, key, message));
+    messages_.push_back(fmt::format("{}: {}: {}", f, key, message));
   }
 }
 
@@ -50,6 +51,21 @@ std::string describe(const toml::node& n) {
 }
 int line_of(const toml::node& n) { return static_cast<int>(n.source().begin.line); }
 int column_of(const toml::node& n) { return static_cast<int>(n.source().begin.column); }
+std::string_view file_of(const toml::source_region& r) { return r.path ? std::string_view(*r.path) : std::string_view(); }
+std::string_view file_of(const toml::node& n) { return file_of(n.source()); }
+
+// Moves every entry of overlay into base: tables merge recursively, anything else replaces.
+// Moving (not copying) keeps toml++'s source positions, so errors still name file and line.
+void merge_into(toml::table& base, toml::table&& overlay) {
+  for (auto it = overlay.begin(); it != overlay.end(); ++it) {
+    auto* existing = base.get(it->first.str());
+    if (existing && existing->is_table() && it->second.is_table()) {
+      merge_into(*existing->as_table(), std::move(*it->second.as_table()));
+    } else {
+      base.insert_or_assign(toml::key(it->first.str(), it->first.source()), std::move(it->second));
+    }
+  }
+}
 }  // namespace
 
 Section::Section(const toml::table* table, std::string path, ConfigErrors* errors)
@@ -73,16 +89,17 @@ const toml::node* Section::lookup(std::string_view key) {
 
 void Section::type_error(std::string_view key, const toml::node& n, std::string_view expected) {
   errors_->add(line_of(n), column_of(n), full_key(key),
-               fmt::format("expected {}, got {} ({})", expected, type_name(n), describe(n)));
+               fmt::format("expected {}, got {} ({})", expected, type_name(n), describe(n)), file_of(n));
 }
 
 void Section::range_error(std::string_view key, const toml::node& n, std::string_view allowed) {
-  errors_->add(line_of(n), column_of(n), full_key(key), fmt::format("{} is out of range; allowed: {}", describe(n), allowed));
+  errors_->add(line_of(n), column_of(n), full_key(key), fmt::format("{} is out of range; allowed: {}", describe(n), allowed),
+               file_of(n));
 }
 
 void Section::error(std::string_view key, std::string_view message) {
   const toml::node* n = table_ ? table_->get(key) : nullptr;
-  errors_->add(n ? line_of(*n) : 0, n ? column_of(*n) : 0, full_key(key), message);
+  errors_->add(n ? line_of(*n) : 0, n ? column_of(*n) : 0, full_key(key), message, n ? file_of(*n) : std::string_view());
 }
 
 double Section::number(std::string_view key, double def, double min, double max) {
@@ -207,8 +224,8 @@ std::vector<double> Section::numbers(std::string_view key, const std::vector<dou
     }
   }
   if (out.size() != count) {
-    errors_->add(line_of(*n), column_of(*n), full_key(key),
-                 fmt::format("expected {} numbers, got {}", count, out.size()));
+    errors_->add(line_of(*n), column_of(*n), full_key(key), fmt::format("expected {} numbers, got {}", count, out.size()),
+                 file_of(*n));
     return def;
   }
   return out;
@@ -249,7 +266,7 @@ std::vector<Section> Section::array_of_tables(std::string_view key) {
     auto t = el.as_table();
     std::string p = fmt::format("{}[{}]", full_key(key), i++);
     if (!t) {
-      errors_->add(line_of(el), column_of(el), p, fmt::format("expected a table, got {}", type_name(el)));
+      errors_->add(line_of(el), column_of(el), p, fmt::format("expected a table, got {}", type_name(el)), file_of(el));
       continue;
     }
     out.emplace_back(t, p, errors_);
@@ -262,7 +279,7 @@ void Section::finish() {
   for (const auto& [k, v] : *table_) {
     if (std::find(used_.begin(), used_.end(), k.str()) == used_.end()) {
       errors_->add(static_cast<int>(k.source().begin.line), static_cast<int>(k.source().begin.column),
-                   full_key(k.str()), "unknown key");
+                   full_key(k.str()), "unknown key", file_of(k.source()));
     }
   }
 }
@@ -272,19 +289,32 @@ struct Document::Impl {
   bool ok = false;
 };
 
-Document::Document(const std::string& path) : impl_(std::make_unique<Impl>()), errors_(path) {
-  std::ifstream probe(path);
-  if (!probe) {
-    errors_.add(0, 0, "file", "cannot be opened (missing or unreadable)");
-    return;
+Document::Document(const std::string& path) : Document(std::vector<std::string>{path}) {}
+
+Document::Document(const std::vector<std::string>& paths)
+    : impl_(std::make_unique<Impl>()), errors_(paths.empty() ? std::string("(no file)") : paths.front()) {
+  bool all_ok = !paths.empty();
+  for (const auto& path : paths) {
+    std::ifstream probe(path);
+    if (!probe) {
+      errors_.add(0, 0, "file", "cannot be opened (missing or unreadable)", path);
+      all_ok = false;
+      continue;
+    }
+    try {
+      toml::table t = toml::parse_file(path);
+      if (&path == &paths.front()) {
+        impl_->table = std::move(t);
+      } else {
+        merge_into(impl_->table, std::move(t));
+      }
+    } catch (const toml::parse_error& e) {
+      errors_.add(static_cast<int>(e.source().begin.line), static_cast<int>(e.source().begin.column), "syntax",
+                  e.description(), path);
+      all_ok = false;
+    }
   }
-  try {
-    impl_->table = toml::parse_file(path);
-    impl_->ok = true;
-  } catch (const toml::parse_error& e) {
-    errors_.add(static_cast<int>(e.source().begin.line), static_cast<int>(e.source().begin.column), "syntax",
-                e.description());
-  }
+  impl_->ok = all_ok;
 }
 
 Document::~Document() = default;

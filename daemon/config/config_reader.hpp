@@ -22,7 +22,8 @@ namespace pointing::config {
 class ConfigErrors {
  public:
   explicit ConfigErrors(std::string file) : file_(std::move(file)) {}
-  void add(int line, int column, std::string_view key, std::string_view message);
+  // file: the document the node came from (overlays), empty for the first file.
+  void add(int line, int column, std::string_view key, std::string_view message, std::string_view file = {});
   bool empty() const { return messages_.empty(); }
   const std::vector<std::string>& messages() const { return messages_; }
   std::string joined() const;
@@ -87,6 +88,9 @@ class Document {
  public:
   // Parse errors (syntax, missing file) are recorded in errors() and root() is empty.
   explicit Document(const std::string& path);
+  // Several files: each later file is an overlay, merged over the earlier ones table by table
+  // (a value replaces, a table merges). Errors name the file each setting came from.
+  explicit Document(const std::vector<std::string>& paths);
   ~Document();
   Section root();
   ConfigErrors& errors() { return errors_; }

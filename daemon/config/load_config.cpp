@@ -37,9 +37,13 @@ void read_daemon(Section s, DaemonSettings& d) {
 }  // namespace
 
 Result<DaemonConfig, std::string> load_config(const std::string& path) {
-  Document doc(path);
+  return load_config(std::vector<std::string>{path});
+}
+
+Result<DaemonConfig, std::string> load_config(const std::vector<std::string>& paths) {
+  Document doc(paths);
   DaemonConfig cfg;
-  cfg.source_file = path;
+  for (const auto& p : paths) cfg.source_file += (cfg.source_file.empty() ? "" : " + ") + p;
   if (doc.errors().empty()) {
     Section root = doc.root();
     read_daemon(root.table("daemon"), cfg.daemon);

@@ -98,3 +98,29 @@ TEST(ConfigReader, MissingFileIsNamed) {
 
 }  // namespace
 }  // namespace pointing::config
+
+namespace pointing::config {
+namespace {
+
+TEST(ConfigReader, OverlayMergesTablesAndNamesTheFileOfEachError) {
+  testing::TempFile base("[daemon]\nloop_rate_hz = 200\nrt_priority = 80\n[site]\nlat_deg = 13.1\n");
+  testing::TempFile overlay("[daemon]\nrt_priority = 500\n\n[extra]\nx = 1\n");
+  Document doc(std::vector<std::string>{base.path(), overlay.path()});
+  auto root = doc.root();
+  auto d = root.table("daemon");
+  EXPECT_DOUBLE_EQ(d.number("loop_rate_hz", 0, 0, 1000), 200);  // kept from the base
+  d.integer("rt_priority", 80, 1, 99);                           // overridden, and out of range
+  d.finish();
+  auto site = root.table("site");
+  EXPECT_DOUBLE_EQ(site.number("lat_deg", 0, -90, 90), 13.1);
+  site.finish();
+  root.finish();
+  const std::string all = doc.errors().joined();
+  EXPECT_THAT(all, ::testing::HasSubstr(overlay.path() + ":2:"));
+  EXPECT_THAT(all, ::testing::HasSubstr("daemon.rt_priority: 500 is out of range"));
+  EXPECT_THAT(all, ::testing::HasSubstr(overlay.path() + ":4:"));
+  EXPECT_THAT(all, ::testing::HasSubstr("extra: unknown key"));
+}
+
+}  // namespace
+}  // namespace pointing::config

@@ -8,8 +8,8 @@ namespace pointing::sky {
 
 struct StdAtmosphere {
   double pressure_hpa = 0.0;
-  double temperature_c = 0.0;
-  bool clamped = false;  // height outside [-5 km, 86 km]: the value at the nearest end
+  double temperature_c = 0.0;  // molecular-scale; = kinetic below 80 km, 0.08 K above it at 86 km
+  bool clamped = false;        // height outside [-5 km, 86 km]: the value at the nearest end
 };
 
 // height_m: geometric height above mean sea level (an ellipsoidal GPS height differs by the geoid

@@ -1,0 +1,44 @@
+#pragma once
+// GPS source configuration (plain struct; daemon/config parses the TOML into it).
+#include <chrono>
+#include <cstdint>
+#include <string>
+
+#include "drivers/common/samples.hpp"
+#include "drivers/gps/nmea_parser.hpp"
+
+namespace pointing::drivers::gps {
+
+// Reconnect back-off: the first retry after `initial`, doubling up to `max` (issue 4 item 8: a
+// lost device is retried with back-off, never a blocked I/O thread).
+struct Backoff {
+  std::chrono::milliseconds initial{250};
+  std::chrono::milliseconds max{8000};
+};
+
+struct SerialGpsConfig {
+  std::string device = "/dev/serial0";  // the Pi's primary UART; a udev symlink works as well
+  // SiRF StarIII default 4800 8N1 (HARDWARE.md §8.1: NMEA physical layer, EM-406 default).
+  unsigned baud = 4800;
+  NmeaParserConfig parser;
+  Backoff backoff;
+  // No byte for this long: the port is closed and reopened (a wedged USB adapter stays open
+  // but silent). SiRF sends at 1 Hz, so 5 s is five missed cycles.
+  std::chrono::milliseconds silence_timeout{5000};
+};
+
+struct GpsdClientConfig {
+  std::string host = "127.0.0.1";
+  std::uint16_t port = 2947;  // gpsd's IANA port
+  Backoff backoff;
+  std::chrono::milliseconds silence_timeout{5000};  // gpsd sends TPV every cycle once watching
+  std::size_t max_line_bytes = 65536;               // a SKY report with 60 satellites is ~8 kB
+};
+
+struct GpsConfig {
+  GpsSourceKind kind = GpsSourceKind::serial_nmea;
+  SerialGpsConfig serial;
+  GpsdClientConfig gpsd;
+};
+
+}  // namespace pointing::drivers::gps

@@ -1,0 +1,15 @@
+#pragma once
+// errno → I2cError, after the kernel's Documentation/i2c/fault-codes.rst and the bcm2835 adapter
+// (HARDWARE.md §1.6). ENXIO and EREMOTEIO are both a NACK: the Pi returns EREMOTEIO for a missing
+// or silent chip, which is routine in flight and must never abort the daemon.
+#include "drivers/i2c/i2c_bus.hpp"
+
+namespace pointing::drivers::i2c {
+
+I2cError classify_errno(int sys_errno) noexcept;
+
+// Whether a transport may retry a transaction that failed with this class (bounded retries).
+// NACK is retried too: a chip busy with an internal operation can miss one address phase.
+bool is_transient(I2cError e) noexcept;
+
+}  // namespace pointing::drivers::i2c

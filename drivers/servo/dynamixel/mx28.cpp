@@ -1,0 +1,592 @@
+#include "drivers/servo/dynamixel/mx28.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <utility>
+
+#include "daemon/common/mono_clock.hpp"
+#include "drivers/servo/dynamixel/instructions.hpp"
+#include "drivers/servo/dynamixel/status_errors.hpp"
+
+namespace pointing::drivers::dynamixel {
+
+namespace p1 = mx28::p1;
+namespace p2 = mx28::p2;
+
+const char* to_string(Mx28Mode m) noexcept {
+  switch (m) {
+    case Mx28Mode::velocity:
+      return "velocity";
+    case Mx28Mode::position:
+      return "position";
+    case Mx28Mode::extended_position:
+      return "extended position";
+    case Mx28Mode::pwm:
+      return "pwm";
+  }
+  return "unknown";
+}
+
+std::string describe(const Mx28Error& e, Protocol p) {
+  switch (e.kind) {
+    case Mx28Error::Kind::bus:
+      return std::string("bus: ") + to_string(e.bus);
+    case Mx28Error::Kind::rejected:
+      return "servo rejected the instruction: " + describe_status_error(p, e.status_error);
+    case Mx28Error::Kind::bad_reply:
+      return "status packet of unexpected length";
+    case Mx28Error::Kind::mode_mismatch:
+      return "command mode not served by the configured operating mode";
+    case Mx28Error::Kind::busy:
+      return "bus busy";
+  }
+  return "unknown";
+}
+
+namespace {
+
+int raw_position_bits(Protocol p, Mx28Mode m) {
+  if (p == Protocol::v2) {
+    return 32;
+  }
+  return m == Mx28Mode::extended_position ? 16 : 12;
+}
+
+std::uint32_t to_register(std::int64_t value, std::uint8_t size) {
+  const auto v = static_cast<std::uint32_t>(static_cast<std::int32_t>(value));
+  return size >= 4 ? v : v & ((1U << (8 * size)) - 1U);
+}
+
+Unexpected<Mx28Error> bus_error(BusStatus s) { return Unexpected{Mx28Error{Mx28Error::Kind::bus, s, 0}}; }
+
+}  // namespace
+
+Mx28::Mx28(Bus& bus, Mx28Config config)
+    : bus_(bus), config_(config), unwrap_(raw_position_bits(bus.config().protocol, config.mode)) {}
+
+std::string Mx28::where() const {
+  return "MX-28 id " + std::to_string(config_.id) + " on " + bus_.config().port + " @ " +
+         std::to_string(bus_.config().baud) + " bps, protocol " + (protocol() == Protocol::v1 ? "1.0" : "2.0");
+}
+
+mx28::Item Mx28::torque_item() const noexcept {
+  return protocol() == Protocol::v1 ? p1::torque_enable : p2::torque_enable;
+}
+
+// ---- status accounting ---------------------------------------------------------------------
+
+void Mx28::on_status(const StatusPacket& p) {
+  if (p.error == 0) {
+    return;
+  }
+  ++counters_.status_with_error;
+  if (protocol() == Protocol::v1) {
+    for (int bit = 0; bit < 7; ++bit) {
+      if ((p.error & (1U << bit)) != 0) {
+        ++counters_.v1_error_bit[static_cast<std::size_t>(bit)];
+      }
+    }
+  } else {
+    ++counters_.v2_error_number[p.error & 0x07];
+    if ((p.error & kV2AlertBit) != 0) {
+      ++counters_.v2_alerts;
+    }
+  }
+}
+
+// ---- async primitives ------------------------------------------------------------------------
+
+void Mx28::async_write(mx28::Item item, std::uint32_t value, DoneHandler done) {
+  std::uint8_t data[4];
+  put_le(value, item.size, data);
+  PacketBuffer pkt;
+  build_write(protocol(), config_.id, item.address, {data, item.size}, pkt);
+  const bool started = bus_.async_transact(pkt, config_.id, true, [this, done](const TransactionResult& r) {
+    if (r.status != BusStatus::ok) {
+      ++counters_.bus_failures;
+      done(bus_error(r.status));
+      return;
+    }
+    on_status(r.packet);
+    if (status_rejects_instruction(protocol(), r.packet.error)) {
+      ++counters_.rejected;
+      done(Unexpected{Mx28Error{Mx28Error::Kind::rejected, BusStatus::ok, r.packet.error}});
+      return;
+    }
+    done({});
+  });
+  if (!started) {
+    done(Unexpected{Mx28Error{Mx28Error::Kind::busy, BusStatus::busy, 0}});
+  }
+}
+
+void Mx28::async_write_list(const WriteList& list, std::size_t n, std::size_t i, DoneHandler done) {
+  if (i >= n) {
+    done({});
+    return;
+  }
+  async_write(list[i].item, list[i].value, [this, list, n, i, done](const Result<void, Mx28Error>& r) {
+    if (!r) {
+      done(r);
+      return;
+    }
+    async_write_list(list, n, i + 1, done);
+  });
+}
+
+void Mx28::async_read(mx28::Item item, std::function<void(const Result<StatusPacket, Mx28Error>&)> done) {
+  PacketBuffer pkt;
+  build_read(protocol(), config_.id, item.address, item.size, pkt);
+  const bool started = bus_.async_transact(pkt, config_.id, true, [this, item, done](const TransactionResult& r) {
+    if (r.status != BusStatus::ok) {
+      ++counters_.bus_failures;
+      done(bus_error(r.status));
+      return;
+    }
+    on_status(r.packet);
+    if (status_rejects_instruction(protocol(), r.packet.error)) {
+      ++counters_.rejected;
+      done(Unexpected{Mx28Error{Mx28Error::Kind::rejected, BusStatus::ok, r.packet.error}});
+      return;
+    }
+    if (r.packet.n_params != item.size) {
+      ++counters_.bad_replies;
+      done(Unexpected{Mx28Error{Mx28Error::Kind::bad_reply, BusStatus::ok, 0}});
+      return;
+    }
+    done(r.packet);
+  });
+  if (!started) {
+    done(Unexpected{Mx28Error{Mx28Error::Kind::busy, BusStatus::busy, 0}});
+  }
+}
+
+// ---- configuration ---------------------------------------------------------------------------
+
+// The items start() writes and the in-flight check re-reads (PX4-style register table).
+std::size_t Mx28::build_config_list(WriteList& list) const {
+  std::size_t n = 0;
+  if (protocol() == Protocol::v1) {
+    if (config_.zero_return_delay) {
+      list[n++] = {p1::return_delay_time, 0};
+    }
+    // Mode by angle limits, HARDWARE.md §6.2: wheel 0/0, multi-turn 4095/4095, joint 0/4095.
+    std::uint32_t cw = 0;
+    std::uint32_t ccw = p1::kAngleLimitMax;
+    if (config_.mode == Mx28Mode::velocity) {
+      ccw = 0;
+    } else if (config_.mode == Mx28Mode::extended_position) {
+      cw = p1::kMultiTurnLimit;
+      ccw = p1::kMultiTurnLimit;
+    }
+    list[n++] = {p1::cw_angle_limit, cw};
+    list[n++] = {p1::ccw_angle_limit, ccw};
+    if (config_.mode != Mx28Mode::velocity && config_.position_speed_limit_rpm > 0.0) {
+      list[n++] = {p1::moving_speed, mx28::encode_p1_speed_limit(config_.position_speed_limit_rpm).value};
+    }
+  } else {
+    if (config_.zero_return_delay) {
+      list[n++] = {p2::return_delay_time, 0};
+    }
+    p2::OperatingMode m = p2::OperatingMode::velocity;
+    switch (config_.mode) {
+      case Mx28Mode::velocity:
+        m = p2::OperatingMode::velocity;
+        break;
+      case Mx28Mode::position:
+        m = p2::OperatingMode::position;
+        break;
+      case Mx28Mode::extended_position:
+        m = p2::OperatingMode::extended_position;
+        break;
+      case Mx28Mode::pwm:
+        m = p2::OperatingMode::pwm;
+        break;
+    }
+    list[n++] = {p2::operating_mode, static_cast<std::uint32_t>(m)};
+  }
+  return n;
+}
+
+bool Mx28::run_until(const bool& done, std::int64_t timeout_ns) {
+  auto& io = bus_.io();
+  if (io.stopped()) {
+    io.restart();
+  }
+  const std::int64_t deadline_ns = mono_now_ns() + timeout_ns;
+  while (!done) {
+    const std::int64_t left_ns = deadline_ns - mono_now_ns();
+    if (left_ns <= 0) {
+      return false;
+    }
+    if (io.run_one_for(std::chrono::nanoseconds(left_ns)) == 0 && io.stopped()) {
+      io.restart();
+    }
+  }
+  return true;
+}
+
+Result<void, std::string> Mx28::start() {
+  if (config_.mode == Mx28Mode::pwm && protocol() == Protocol::v1) {
+    return Unexpected{where() + ": PWM mode needs the MX-28(2.0) firmware"};
+  }
+  if (!(config_.gear_ratio > 0.0) || (config_.direction_sign != 1 && config_.direction_sign != -1)) {
+    return Unexpected{where() + ": gear_ratio must be > 0 and direction_sign ±1"};
+  }
+  PacketBuffer pkt;
+  build_ping(protocol(), config_.id, pkt);
+  const TransactionResult ping = bus_.transact(pkt, config_.id, true);
+  if (ping.status != BusStatus::ok) {
+    return Unexpected{where() + ": no reply to PING (" + to_string(ping.status) +
+                      "); check power, port, baud, ID and protocol"};
+  }
+  on_status(ping.packet);
+
+  // Model number (and firmware): 1.0 reads 0..2, 2.0 reads 0..6 (firmware at 6).
+  const mx28::Item ident = protocol() == Protocol::v1 ? mx28::Item{0, 3} : mx28::Item{0, 7};
+  bool done = false;
+  Result<StatusPacket, Mx28Error> ident_r = Unexpected{Mx28Error{}};
+  async_read(ident, [&](const Result<StatusPacket, Mx28Error>& r) {
+    ident_r = r;
+    done = true;
+  });
+  const std::int64_t step_timeout_ns = (bus_.config().retries + 1) * bus_.attempt_timeout_ns(16) + 100'000'000LL;
+  if (!run_until(done, step_timeout_ns) || !ident_r) {
+    return Unexpected{where() + ": reading the model number failed" +
+                      (ident_r ? std::string() : ": " + describe(ident_r.error(), protocol()))};
+  }
+  model_number_ = le16(ident_r->param_span(), 0);
+  firmware_ = ident_r->params[ident.size - 1];
+  const std::uint16_t expected = protocol() == Protocol::v1 ? p1::kModelNumber : p2::kModelNumber;
+  if (model_number_ != expected) {
+    return Unexpected{where() + ": model number " + std::to_string(model_number_) + ", expected " +
+                      std::to_string(expected) + " (MX-28" + (protocol() == Protocol::v1 ? "" : "(2.0)") + ")"};
+  }
+
+  // Torque off first: 2.0 refuses EEPROM writes while torque is on (§6.3 notes).
+  WriteList list{};
+  std::size_t n = 0;
+  list[n++] = {torque_item(), 0};
+  WriteList cfg{};
+  const std::size_t n_cfg = build_config_list(cfg);
+  for (std::size_t i = 0; i < n_cfg; ++i) {
+    list[n++] = cfg[i];
+  }
+  done = false;
+  Result<void, Mx28Error> wr{};
+  async_write_list(list, n, 0, [&](const Result<void, Mx28Error>& r) {
+    wr = r;
+    done = true;
+  });
+  if (!run_until(done, static_cast<std::int64_t>(n) * step_timeout_ns) || !wr) {
+    return Unexpected{where() + ": configuration write failed" +
+                      (wr ? std::string() : ": " + describe(wr.error(), protocol()))};
+  }
+  torque_on_ = false;
+
+  // Read back every configured item (what we wrote is what the servo holds).
+  for (std::size_t i = 0; i < n_cfg; ++i) {
+    done = false;
+    Result<StatusPacket, Mx28Error> rb = Unexpected{Mx28Error{}};
+    async_read(cfg[i].item, [&](const Result<StatusPacket, Mx28Error>& r) {
+      rb = r;
+      done = true;
+    });
+    if (!run_until(done, step_timeout_ns) || !rb) {
+      return Unexpected{where() + ": configuration read-back failed at address " + std::to_string(cfg[i].item.address)};
+    }
+    std::uint32_t got = 0;
+    for (std::size_t b = 0; b < cfg[i].item.size; ++b) {
+      got |= static_cast<std::uint32_t>(rb->params[b]) << (8 * b);
+    }
+    if (got != cfg[i].value) {
+      return Unexpected{where() + ": address " + std::to_string(cfg[i].item.address) + " reads " +
+                        std::to_string(got) + " after writing " + std::to_string(cfg[i].value)};
+    }
+  }
+
+  // Present state initialises the unwrapper; position modes then hold where the servo is.
+  unwrap_.reset();
+  auto st = read_state_sync();
+  if (!st) {
+    return Unexpected{where() + ": first state read failed: " + describe(st.error(), protocol())};
+  }
+  n = 0;
+  if (config_.mode == Mx28Mode::position || config_.mode == Mx28Mode::extended_position) {
+    const mx28::Item goal = protocol() == Protocol::v1 ? p1::goal_position : p2::goal_position;
+    list[n++] = {goal, to_register(unwrap_.to_raw_frame(unwrap_.continuous()), goal.size)};
+  } else if (config_.mode == Mx28Mode::velocity) {
+    list[n++] = protocol() == Protocol::v1 ? ConfigEntry{p1::moving_speed, 0} : ConfigEntry{p2::goal_velocity, 0};
+  }
+  if (config_.mode != Mx28Mode::pwm) {
+    list[n++] = {torque_item(), 1};
+  }
+  done = false;
+  async_write_list(list, n, 0, [&](const Result<void, Mx28Error>& r) {
+    wr = r;
+    done = true;
+  });
+  if (!run_until(done, static_cast<std::int64_t>(n + 1) * step_timeout_ns) || !wr) {
+    return Unexpected{where() + ": torque enable failed"};
+  }
+  torque_on_ = config_.mode != Mx28Mode::pwm;
+  return {};
+}
+
+Result<void, std::string> Mx28::safe_stop() {
+  WriteList list{};
+  std::size_t n = 0;
+  if (config_.mode == Mx28Mode::velocity) {
+    // Wheel mode: Moving Speed 0 stops (HARDWARE.md §6.2); 2.0: Goal Velocity 0.
+    list[n++] = protocol() == Protocol::v1 ? ConfigEntry{p1::moving_speed, 0} : ConfigEntry{p2::goal_velocity, 0};
+  } else if (unwrap_.initialised() && config_.mode != Mx28Mode::pwm) {
+    // Position modes: Moving Speed 0 would mean "maximum speed" — hold the present position.
+    const mx28::Item goal = protocol() == Protocol::v1 ? p1::goal_position : p2::goal_position;
+    list[n++] = {goal, to_register(unwrap_.to_raw_frame(unwrap_.continuous()), goal.size)};
+  }
+  list[n++] = {torque_item(), 0};
+  // Each write on its own so torque-off is attempted even if the stop write fails.
+  std::string failures;
+  for (std::size_t i = 0; i < n; ++i) {
+    bool done = false;
+    Result<void, Mx28Error> wr{};
+    async_write(list[i].item, list[i].value, [&](const Result<void, Mx28Error>& r) {
+      wr = r;
+      done = true;
+    });
+    const bool finished =
+        run_until(done, (bus_.config().retries + 1) * bus_.attempt_timeout_ns(16) + 100'000'000LL);
+    if (!finished || !wr) {
+      failures += " address " + std::to_string(list[i].item.address) + ": " +
+                  (finished ? describe(wr.error(), protocol()) : std::string("deadline"));
+    }
+  }
+  torque_on_ = false;
+  if (!failures.empty()) {
+    return Unexpected{where() + ": safe stop incomplete:" + failures};
+  }
+  return {};
+}
+
+// ---- state -----------------------------------------------------------------------------------
+
+Result<AzServoState, Mx28Error> Mx28::decode_state(const TransactionResult& r) {
+  const mx28::Item block = protocol() == Protocol::v1 ? p1::state_block : p2::state_block;
+  if (r.packet.n_params != block.size) {
+    ++counters_.bad_replies;
+    return Unexpected{Mx28Error{Mx28Error::Kind::bad_reply, BusStatus::ok, 0}};
+  }
+  const auto p = r.packet.param_span();
+  std::uint32_t raw_pos = 0;
+  double horn_rpm = 0.0;
+  double load_frac = 0.0;
+  double volts = 0.0;
+  double temp_c = 0.0;
+  if (protocol() == Protocol::v1) {
+    // 36 position, 38 speed, 40 load, 42 voltage, 43 temperature (offsets from 36).
+    raw_pos = le16(p, 0);
+    horn_rpm = mx28::decode_p1_signed_magnitude(le16(p, 2)) * p1::kSpeedRpmPerUnit;
+    load_frac = mx28::decode_p1_signed_magnitude(le16(p, 4)) * p1::kLoadFracPerUnit;
+    volts = p[6] * p1::kVoltsPerUnit;
+    temp_c = p[7];
+  } else {
+    // 126 load, 128 velocity, 132 position, 144 input voltage, 146 temperature (offsets from 126).
+    load_frac = static_cast<std::int16_t>(le16(p, 0)) * p2::kLoadFracPerUnit;
+    horn_rpm = static_cast<std::int32_t>(le32(p, 2)) * p2::kVelocityRpmPerUnit;
+    raw_pos = le32(p, 6);
+    volts = le16(p, 18) * p2::kVoltsPerUnit;
+    temp_c = p[20];
+  }
+  const std::int64_t cont = unwrap_.update(raw_pos);
+  const double sign = config_.direction_sign;
+  AzServoState s{};
+  s.t_mono_ns = r.t_sent_ns + (r.t_received_ns - r.t_sent_ns) / 2;
+  s.joint_rad = sign * static_cast<double>(cont - config_.zero_offset_counts) * mx28::kTwoPi /
+                mx28::kCountsPerRev / config_.gear_ratio;
+  s.joint_rate_rps = sign * mx28::rpm_to_rps(horn_rpm) / config_.gear_ratio;
+  s.load_frac = sign * load_frac;
+  s.voltage_v = volts;
+  s.temp_c = temp_c;
+  s.error_bits = r.packet.error;
+  s.round_trip_ns = r.round_trip_ns;
+  ++counters_.state_reads_ok;
+  last_state_ = s;
+  return s;
+}
+
+void Mx28::async_read_state(StateHandler done) {
+  const mx28::Item block = protocol() == Protocol::v1 ? p1::state_block : p2::state_block;
+  PacketBuffer pkt;
+  build_read(protocol(), config_.id, block.address, block.size, pkt);
+  const bool started = bus_.async_transact(pkt, config_.id, true, [this, done](const TransactionResult& r) {
+    if (r.status != BusStatus::ok) {
+      ++counters_.bus_failures;
+      done(bus_error(r.status));
+      return;
+    }
+    on_status(r.packet);
+    if (status_rejects_instruction(protocol(), r.packet.error)) {
+      ++counters_.rejected;
+      done(Unexpected{Mx28Error{Mx28Error::Kind::rejected, BusStatus::ok, r.packet.error}});
+      return;
+    }
+    const auto s = decode_state(r);
+    if (!s) {
+      done(s);
+      return;
+    }
+    maybe_verify(done, s);
+  });
+  if (!started) {
+    done(Unexpected{Mx28Error{Mx28Error::Kind::busy, BusStatus::busy, 0}});
+  }
+}
+
+void Mx28::maybe_verify(StateHandler done, const Result<AzServoState, Mx28Error>& state) {
+  if (config_.verify_every_n_reads <= 0 ||
+      ++reads_since_verify_ < static_cast<std::uint64_t>(config_.verify_every_n_reads)) {
+    done(state);
+    return;
+  }
+  reads_since_verify_ = 0;
+  WriteList cfg{};
+  const std::size_t n_cfg = build_config_list(cfg);
+  // Rotate through the configured items plus Torque Enable (RAM: a reset servo comes up with 0).
+  const std::size_t slot = verify_index_++ % (n_cfg + 1);
+  const ConfigEntry entry = slot < n_cfg ? cfg[slot] : ConfigEntry{torque_item(), torque_on_ ? 1U : 0U};
+  async_read(entry.item, [this, done, state, entry](const Result<StatusPacket, Mx28Error>& r) {
+    if (!r) {
+      done(state);  // a failed check is counted by async_read; the state itself is good
+      return;
+    }
+    std::uint32_t got = 0;
+    for (std::size_t b = 0; b < entry.item.size; ++b) {
+      got |= static_cast<std::uint32_t>(r->params[b]) << (8 * b);
+    }
+    if (got == entry.value) {
+      done(state);
+      return;
+    }
+    ++counters_.config_mismatches;
+    reconfigure_async([done, state](const Result<void, Mx28Error>&) { done(state); });
+  });
+}
+
+void Mx28::reconfigure_async(DoneHandler done) {
+  ++counters_.reconfigurations;
+  WriteList list{};
+  std::size_t n = 0;
+  list[n++] = {torque_item(), 0};
+  WriteList cfg{};
+  const std::size_t n_cfg = build_config_list(cfg);
+  for (std::size_t i = 0; i < n_cfg && n < list.size() - 2; ++i) {
+    list[n++] = cfg[i];
+  }
+  if (config_.mode == Mx28Mode::velocity) {
+    list[n++] = protocol() == Protocol::v1 ? ConfigEntry{p1::moving_speed, 0} : ConfigEntry{p2::goal_velocity, 0};
+  } else if (config_.mode != Mx28Mode::pwm) {
+    const mx28::Item goal = protocol() == Protocol::v1 ? p1::goal_position : p2::goal_position;
+    list[n++] = {goal, to_register(unwrap_.to_raw_frame(unwrap_.continuous()), goal.size)};
+  }
+  if (torque_on_) {
+    list[n++] = {torque_item(), 1};
+  }
+  async_write_list(list, n, 0, std::move(done));
+}
+
+// ---- commands --------------------------------------------------------------------------------
+
+void Mx28::async_command(const AzServoCommand& cmd, DoneHandler done) {
+  WriteList list{};
+  std::size_t n = 0;
+  const double sign = config_.direction_sign;
+  switch (cmd.mode) {
+    case AzCommandMode::torque_off:
+      list[n++] = {torque_item(), 0};
+      break;
+    case AzCommandMode::velocity: {
+      if (config_.mode != Mx28Mode::velocity) {
+        ++counters_.mode_mismatches;
+        done(Unexpected{Mx28Error{Mx28Error::Kind::mode_mismatch, BusStatus::ok, 0}});
+        return;
+      }
+      const double horn_rpm = sign * mx28::rps_to_rpm(cmd.joint_rate_rps) * config_.gear_ratio;
+      const auto enc = protocol() == Protocol::v1 ? mx28::encode_p1_wheel_speed(horn_rpm)
+                                                  : mx28::encode_p2_velocity(horn_rpm, config_.velocity_limit_units);
+      counters_.clamped_commands += enc.clamped ? 1 : 0;
+      if (!torque_on_) {
+        list[n++] = {torque_item(), 1};
+      }
+      list[n++] = {protocol() == Protocol::v1 ? p1::moving_speed : p2::goal_velocity, enc.value};
+      break;
+    }
+    case AzCommandMode::position: {
+      if (config_.mode != Mx28Mode::position && config_.mode != Mx28Mode::extended_position) {
+        ++counters_.mode_mismatches;
+        done(Unexpected{Mx28Error{Mx28Error::Kind::mode_mismatch, BusStatus::ok, 0}});
+        return;
+      }
+      const double counts = sign * cmd.joint_rad * config_.gear_ratio * mx28::kCountsPerRev / mx28::kTwoPi;
+      std::int64_t raw = unwrap_.to_raw_frame(config_.zero_offset_counts + std::llround(counts));
+      std::int64_t lo = 0;
+      std::int64_t hi = p1::kAngleLimitMax;
+      if (config_.mode == Mx28Mode::extended_position) {
+        lo = protocol() == Protocol::v1 ? p1::kMultiTurnGoalMin : -p2::kExtendedPositionMax;
+        hi = protocol() == Protocol::v1 ? p1::kMultiTurnGoalMax : p2::kExtendedPositionMax;
+      }
+      if (raw < lo || raw > hi) {
+        ++counters_.clamped_commands;
+        raw = std::clamp(raw, lo, hi);
+      }
+      if (!torque_on_) {
+        list[n++] = {torque_item(), 1};
+      }
+      const mx28::Item goal = protocol() == Protocol::v1 ? p1::goal_position : p2::goal_position;
+      list[n++] = {goal, to_register(raw, goal.size)};
+      break;
+    }
+  }
+  const bool torque_after = cmd.mode != AzCommandMode::torque_off;
+  async_write_list(list, n, 0, [this, done, torque_after](const Result<void, Mx28Error>& r) {
+    if (r) {
+      torque_on_ = torque_after;
+    }
+    done(r);
+  });
+}
+
+void Mx28::async_cycle(const AzServoCommand& cmd, StateHandler done) {
+  ++counters_.cycles;
+  async_command(cmd, [this, done](const Result<void, Mx28Error>& r) {
+    if (!r && r.error().kind != Mx28Error::Kind::mode_mismatch) {
+      done(Unexpected{r.error()});
+      return;
+    }
+    async_read_state(done);
+  });
+}
+
+Result<AzServoState, Mx28Error> Mx28::read_state_sync() {
+  bool done = false;
+  Result<AzServoState, Mx28Error> out = Unexpected{Mx28Error{Mx28Error::Kind::bus, BusStatus::timeout, 0}};
+  async_read_state([&](const Result<AzServoState, Mx28Error>& r) {
+    out = r;
+    done = true;
+  });
+  run_until(done, 4 * (bus_.config().retries + 1) * bus_.attempt_timeout_ns(16) + 200'000'000LL);
+  return out;
+}
+
+Result<void, Mx28Error> Mx28::command_sync(const AzServoCommand& cmd) {
+  bool done = false;
+  Result<void, Mx28Error> out = Unexpected{Mx28Error{Mx28Error::Kind::bus, BusStatus::timeout, 0}};
+  async_command(cmd, [&](const Result<void, Mx28Error>& r) {
+    out = r;
+    done = true;
+  });
+  run_until(done, 4 * (bus_.config().retries + 1) * bus_.attempt_timeout_ns(16) + 200'000'000LL);
+  return out;
+}
+
+}  // namespace pointing::drivers::dynamixel

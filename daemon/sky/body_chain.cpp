@@ -34,36 +34,48 @@ constexpr double kLightDaysPerAu = ERFA_AULT / ERFA_DAYSEC;  // light time for 1
 
 }  // namespace
 
-bool body_barycentric_au(Body b, double tdb1, double tdb2, double pos_au[3]) noexcept {
-  double pvh[2][3];
-  double pvb[2][3];
-  if (eraEpv00(tdb1, tdb2, pvh, pvb) < 0) return false;
+bool earth_state(double tdb1, double tdb2, EarthState& e) noexcept {
+  e.tdb1 = tdb1;
+  e.tdb2 = tdb2;
+  return eraEpv00(tdb1, tdb2, e.pvh, e.pvb) >= 0;
+}
+
+bool body_barycentric_au(Body b, const EarthState& e, double dt_days, double pos_au[3]) noexcept {
+  // Earth and Sun barycentric positions move linearly over the light time: the Sun's barycentric
+  // acceleration (~2e-7 m/s^2, Jupiter) leaves < 30 m after Neptune's 4 h; the Earth's (6e-3 m/s^2)
+  // < 1 cm over the Moon's 1.3 s. So eraEpv00 (27 us) runs once per chain.
+  double earth[3];
   double sun[3];
-  eraPmp(pvb[0], pvh[0], sun);  // Sun barycentric = Earth barycentric - Earth heliocentric
+  for (int i = 0; i < 3; ++i) {
+    earth[i] = e.pvb[0][i] + e.pvb[1][i] * dt_days;
+    sun[i] = (e.pvb[0][i] - e.pvh[0][i]) + (e.pvb[1][i] - e.pvh[1][i]) * dt_days;  // = Earth bary - helio
+  }
   if (b == Body::sun) {
     eraCp(sun, pos_au);
     return true;
   }
   if (b == Body::moon) {
     double pvm[2][3];
-    eraMoon98(tdb1, tdb2, pvm);  // geocentric, GCRS axes
-    eraPpp(pvb[0], pvm[0], pos_au);
+    eraMoon98(e.tdb1, e.tdb2 + dt_days, pvm);  // geocentric, GCRS axes
+    eraPpp(earth, pvm[0], pos_au);
     return true;
   }
   double pvp[2][3];
-  if (eraPlan94(tdb1, tdb2, plan94_number(b), pvp) < 0) return false;  // heliocentric, J2000 ~ ICRS
+  if (eraPlan94(e.tdb1, e.tdb2 + dt_days, plan94_number(b), pvp) < 0) return false;  // heliocentric, ~ICRS
   eraPpp(sun, pvp[0], pos_au);
   return true;
 }
 
 bool body_cirs(Body b, const JulianDate& tt, eraASTROM astrom, double cirs_unit[3]) noexcept {
   // Light time: the body is seen where it was tau ago; converges to < 1 ns in 3-4 passes.
+  EarthState earth;
+  if (!earth_state(tt.jd1, tt.jd2, earth)) return false;
   double pos[3];
   double rel[3];
   double tau_d = 0.0;
   double dist_au = 0.0;
   for (int i = 0; i < 8; ++i) {
-    if (!body_barycentric_au(b, tt.jd1, tt.jd2 - tau_d, pos)) return false;
+    if (!body_barycentric_au(b, earth, -tau_d, pos)) return false;
     eraPmp(pos, astrom.eb, rel);
     dist_au = eraPm(rel);
     const double tau_new = dist_au * kLightDaysPerAu;
@@ -71,7 +83,7 @@ bool body_cirs(Body b, const JulianDate& tt, eraASTROM astrom, double cirs_unit[
     tau_d = tau_new;
     if (done) break;
   }
-  if (!body_barycentric_au(b, tt.jd1, tt.jd2 - tau_d, pos)) return false;
+  if (!body_barycentric_au(b, earth, -tau_d, pos)) return false;
   eraPmp(pos, astrom.eb, rel);
   double pco[3];
   eraPn(rel, &dist_au, pco);

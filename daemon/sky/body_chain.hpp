@@ -10,9 +10,18 @@
 
 namespace pointing::sky::detail {
 
-// Body's barycentric position (AU, ICRS axes) at TDB (taken as TT, |TDB-TT| < 1.7 ms). Returns
-// false for an ERFA error; ephemeris "outside validity" warnings are ignored (1900-2100 epv00).
-bool body_barycentric_au(Body b, double tdb1, double tdb2, double pos_au[3]) noexcept;
+// Earth's heliocentric and barycentric state (AU, AU/day) at TDB (taken as TT, |TDB-TT| < 1.7 ms).
+struct EarthState {
+  double tdb1 = 0.0;
+  double tdb2 = 0.0;
+  double pvh[2][3] = {};
+  double pvb[2][3] = {};
+};
+// False for an ERFA error; "outside 1900-2100" warnings of eraEpv00 are accepted.
+bool earth_state(double tdb1, double tdb2, EarthState& e) noexcept;
+
+// Body's barycentric position (AU, ICRS axes) at the EarthState's time + dt_days.
+bool body_barycentric_au(Body b, const EarthState& e, double dt_days, double pos_au[3]) noexcept;
 
 // Topocentric CIRS unit vector of the body for the observer in astrom (from eraApco13 at tt).
 // astrom is taken by value: ERFA's C API wants non-const pointers.

@@ -1,7 +1,7 @@
 # Sky module tests (daemon/sky/README.md lists which test verifies which SKY-n requirement).
 pointing_add_test(NAME sky_tests
   SOURCES sky_cases_test.cpp observed_test.cpp tracker_test.cpp time_test.cpp target_test.cpp atmosphere_test.cpp
-  wmm_test.cpp
+  wmm_test.cpp plan_test.cpp
   LIBS pointing_sky)
 if(TARGET sky_tests)
   # Used when the binary runs outside CTest (which sets POINTING_SOURCE_DIR).

@@ -172,6 +172,21 @@ TEST(Observed, RefractionFromStandardAtmosphereWhenPressureMissing) {
   EXPECT_LT(r, 2.5);
 }
 
+TEST(Observed, Dut1RotatesTheSkyBy15ArcsecPerSecond) {
+  // DUT1 = UT1 - UTC turns the Earth: 0.5 s is 7.52" of hour angle, 7.52" cos(Dec) on the sky
+  // (ASTRO.md §6: a zero DUT1 costs up to 13.5").
+  const auto t = *parse_iso8601_utc("2026-06-01T20:00:00Z");
+  const Site site{-30.0, 135.0, 0.0};
+  Eop eop;
+  eop.dut1_s = 0.5;
+  for (double dec : {0.0, -60.0}) {
+    const auto a = *observe(TargetSpec::icrs(250.0, dec), t, site, no_refraction());
+    const auto b = *observe(TargetSpec::icrs(250.0, dec), t, site, no_refraction(), eop);
+    const double expected = 0.5 * 15.041 * std::cos(dec * ERFA_DD2R);
+    EXPECT_NEAR(sep_arcsec(a.az_deg, a.el_deg, b.az_deg, b.el_deg), expected, 0.05) << dec;
+  }
+}
+
 TEST(Observed, FixedAndStowAreConstant) {
   const auto t = *parse_iso8601_utc("2026-06-01T20:00:00Z");
   const auto p = *observe(TargetSpec::fixed(123.0, 45.0), t, kHoskote, no_refraction());

@@ -1,6 +1,9 @@
 // SKY-10/11: the per-tick propagation vs a full update, and the Tracker's contract.
+#include <atomic>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <new>
 
 #include <gtest/gtest.h>
 
@@ -8,6 +11,19 @@
 #include "daemon/sky/time_scales.hpp"
 #include "daemon/sky/tracker.hpp"
 #include "tests/sky/sky_test_util.hpp"
+
+// Counts every heap allocation in this test binary, so the no-allocation claim of propagate() is
+// checked, not assumed.
+namespace {
+std::atomic<long> g_allocations{0};
+}  // namespace
+void* operator new(std::size_t n) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace pointing::sky::test {
 namespace {
@@ -58,6 +74,24 @@ TEST(Tracker, PropagationErrorOver1sAnd10s) {
     // <= 0.00002" at 1 s, <= 0.0006" at 10 s (Moon), 0.023" at 60 s (Moon).
     EXPECT_LT(e1, 0.001) << c.name;
     EXPECT_LT(e10, 0.005) << c.name;
+  }
+}
+
+TEST(Tracker, PropagateAndFullUpdateDoNotAllocate) {
+  const Site site{34.5, -104.2, 36'000.0};
+  const auto t = *parse_iso8601_utc("2027-09-10T04:00:00Z");
+  for (const auto& target : {TargetSpec::icrs(10.0, 20.0), TargetSpec::of_body(Body::moon),
+                             TargetSpec::apparent(30.0, 5.0), TargetSpec::fixed(1.0, 2.0)}) {
+    Tracker tr;
+    ASSERT_TRUE(tr.set_target(target).has_value());
+    const long before = g_allocations.load();
+    auto u = tr.full_update(t, site, Weather{});
+    double sum = 0.0;
+    for (int k = 0; k < 500; ++k) sum += tr.propagate(t + k * 2'000'000LL)->el_deg;
+    const long after = g_allocations.load();
+    EXPECT_TRUE(u.has_value());
+    EXPECT_TRUE(std::isfinite(sum));
+    EXPECT_EQ(after - before, 0) << to_string(target.kind);
   }
 }
 

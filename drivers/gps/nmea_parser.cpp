@@ -8,6 +8,9 @@ constexpr std::int64_t kHalfDayNs = kNsPerDay / 2;
 // International knot: 1852 m per hour (NMEA speed-over-ground unit).
 constexpr double kMpsPerKnot = 1852.0 / 3600.0;
 constexpr double kMpsPerKmh = 1000.0 / 3600.0;
+// ZDA years accepted: GPS time starts in 1980; int64 POSIX nanoseconds end in 2262.
+constexpr int kMinYear = 1980;
+constexpr int kMaxYear = 2200;
 
 bool is_upper(char c) { return c >= 'A' && c <= 'Z'; }
 
@@ -314,7 +317,9 @@ bool NmeaParser::decode_zda(const Fields& f) {
     ++counters_.zda;
     return true;
   }
-  if (*month < 1 || *month > 12 || *day < 1 || *day > 31 || *year < 1980) return false;
+  if (*month < 1 || *month > 12 || *day < 1 || *day > 31 || *year < kMinYear || *year > kMaxYear) {
+    return false;
+  }
   ++counters_.zda;
   note_time_of_day(*tod);
   date_ = CivilDate{*year, *month, *day};

@@ -134,6 +134,15 @@ TEST(NmeaTime, ZdaGivesDateForGga) {
   EXPECT_EQ(p.decode_counters().zda, 1u);
 }
 
+TEST(NmeaTime, ZdaYearOutsideGpsEraIsBadField) {
+  // Found by the fuzzer: a 7-digit year overflowed the ns arithmetic.
+  NmeaParser p;
+  feed_all(p, sentence("GPZDA,153347.000,23,04,6640211,,"));
+  feed_all(p, sentence("GPZDA,153347.000,23,04,1979,,"));
+  EXPECT_EQ(p.decode_counters().bad_field, 2u);
+  EXPECT_EQ(p.decode_counters().zda, 0u);
+}
+
 TEST(NmeaFixLoss, CarriesLastFixAndItsAge) {
   NmeaParser p;
   feed_all(p, sentence(kGga), 1'000);

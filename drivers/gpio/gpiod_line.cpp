@@ -98,7 +98,8 @@ Result<std::unique_ptr<OutputLine>, std::string> open_gpiod_output(const LineCon
   if (!line) {
     return Unexpected{line.error()};
   }
-  return std::unique_ptr<OutputLine>(std::make_unique<GpiodOutputLine>(std::move(*line), config.initial_active));
+  return std::unique_ptr<OutputLine>(
+      std::make_unique<GpiodOutputLine>(std::move(*line), config.initial_active));
 }
 
 Result<std::unique_ptr<InputLine>, std::string> open_gpiod_input(const LineConfig& config) {

@@ -30,11 +30,11 @@ class InputLine {
 };
 
 struct LineConfig {
-  std::string chip;            // gpiochip name ("gpiochip0"), path ("/dev/gpiochip0"), label
-                               // ("pinctrl-bcm2711") or number: libgpiod v1 OPEN_LOOKUP tries all
-  unsigned offset = 0;         // line offset on that chip (BCM GPIO number on a Pi)
-  bool active_low = false;     // invert: active = electrically low
-  bool initial_active = false; // outputs only: level driven when the line is requested
+  std::string chip;             // gpiochip name ("gpiochip0"), path ("/dev/gpiochip0"), label
+                                // ("pinctrl-bcm2711") or number: libgpiod v1 OPEN_LOOKUP tries all
+  unsigned offset = 0;          // line offset on that chip (BCM GPIO number on a Pi)
+  bool active_low = false;      // invert: active = electrically low
+  bool initial_active = false;  // outputs only: level driven when the line is requested
   std::string consumer = "pointingd";
 };
 

@@ -19,7 +19,8 @@ void BM_EncodeWriteGoal(benchmark::State& state) {
   const std::uint8_t goal[] = {0x00, 0x08, 0xFF, 0xFF};
   dxl::PacketBuffer p;
   for (auto _ : state) {
-    dxl::build_write(proto, 1, proto == dxl::Protocol::v1 ? 30 : 116, {goal, proto == dxl::Protocol::v1 ? 2U : 4U}, p);
+    dxl::build_write(proto, 1, proto == dxl::Protocol::v1 ? 30 : 116,
+                     {goal, proto == dxl::Protocol::v1 ? 2U : 4U}, p);
     benchmark::DoNotOptimize(p.bytes.data());
   }
 }

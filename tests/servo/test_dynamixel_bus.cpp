@@ -1,4 +1,4 @@
-// Transaction layer over a real PTY with FakeMx28 on the other end (SRV-6, SRV-7, SRV-8, SRV-12).
+// Transaction layer over a real PTY with FakeMx28 on the other end (SRV-6 .. SRV-10).
 #include <gtest/gtest.h>
 
 #include <boost/asio/io_context.hpp>
@@ -169,8 +169,8 @@ TEST(BusEcho, WithoutSuppressionProtocol1TakesTheEchoAsReply) {
   dxl::build_read(dxl::Protocol::v1, 1, 0, 2, rd);
   const auto r = bus.transact(rd, 1, true);
   ASSERT_EQ(r.status, dxl::BusStatus::ok);
-  EXPECT_EQ(r.packet.error, 0x02);      // the READ instruction byte, misread as ERROR
-  EXPECT_EQ(r.packet.n_params, 2U);     // address, length — not the model number
+  EXPECT_EQ(r.packet.error, 0x02);   // the READ instruction byte, misread as ERROR
+  EXPECT_EQ(r.packet.n_params, 2U);  // address, length — not the model number
   EXPECT_NE(dxl::le16(r.packet.param_span(), 0), 29);
 }
 
@@ -188,8 +188,8 @@ TEST_P(BusTest, DirectionLineTxDuringWriteRxAfter) {
   EXPECT_FALSE(edges[0].active);
   EXPECT_TRUE(edges[1].active);
   EXPECT_FALSE(edges[2].active);
-  EXPECT_LE(edges[1].t_mono_ns, r.t_sent_ns);       // TX asserted before the first byte
-  EXPECT_LE(edges[2].t_mono_ns, r.t_received_ns);   // RX before the reply was taken
+  EXPECT_LE(edges[1].t_mono_ns, r.t_sent_ns);      // TX asserted before the first byte
+  EXPECT_LE(edges[2].t_mono_ns, r.t_received_ns);  // RX before the reply was taken
   EXPECT_FALSE(dir.last_set_active());
 }
 

@@ -14,7 +14,9 @@ using Bytes = std::vector<std::uint8_t>;
 
 namespace {
 
-Bytes bytes(const dxl::PacketBuffer& p) { return Bytes(p.bytes.begin(), p.bytes.begin() + static_cast<long>(p.size)); }
+Bytes bytes(const dxl::PacketBuffer& p) {
+  return Bytes(p.bytes.begin(), p.bytes.begin() + static_cast<long>(p.size));
+}
 
 template <typename Decoder>
 std::vector<dxl::StatusPacket> feed(Decoder& d, const Bytes& in) {
@@ -45,13 +47,14 @@ TEST(Protocol1, EmanualInstructionVectors) {
 
 // SRV-1: e-Manual SYNC_WRITE example: goal position + speed to IDs 0..3 (checksum 0x12).
 TEST(Protocol1, EmanualSyncWriteVector) {
-  const std::uint8_t d0[] = {0x10, 0x00, 0x50, 0x01}, d1[] = {0x20, 0x02, 0x60, 0x03}, d2[] = {0x30, 0x00, 0x70, 0x01},
-                     d3[] = {0x20, 0x02, 0x80, 0x03};
+  const std::uint8_t d0[] = {0x10, 0x00, 0x50, 0x01}, d1[] = {0x20, 0x02, 0x60, 0x03},
+                     d2[] = {0x30, 0x00, 0x70, 0x01}, d3[] = {0x20, 0x02, 0x80, 0x03};
   const dxl::SyncWriteEntry e[] = {{0, d0}, {1, d1}, {2, d2}, {3, d3}};
   dxl::PacketBuffer p;
   ASSERT_TRUE(dxl::build_sync_write(dxl::Protocol::v1, 0x1E, 4, e, p));
-  EXPECT_EQ(bytes(p), (Bytes{0xFF, 0xFF, 0xFE, 0x18, 0x83, 0x1E, 0x04, 0x00, 0x10, 0x00, 0x50, 0x01, 0x01, 0x20,
-                             0x02, 0x60, 0x03, 0x02, 0x30, 0x00, 0x70, 0x01, 0x03, 0x20, 0x02, 0x80, 0x03, 0x12}));
+  EXPECT_EQ(bytes(p),
+            (Bytes{0xFF, 0xFF, 0xFE, 0x18, 0x83, 0x1E, 0x04, 0x00, 0x10, 0x00, 0x50, 0x01, 0x01, 0x20,
+                   0x02, 0x60, 0x03, 0x02, 0x30, 0x00, 0x70, 0x01, 0x03, 0x20, 0x02, 0x80, 0x03, 0x12}));
 }
 
 TEST(Protocol1, BulkReadLayoutIsLengthIdAddress) {
@@ -128,12 +131,14 @@ TEST(Protocol2, CrcMatchesEmanualVectors) {
   EXPECT_EQ(bytes(p), (Bytes{0xFF, 0xFF, 0xFD, 0x00, 0x01, 0x03, 0x00, 0x01, 0x19, 0x4E}));
   // e-Manual READ example: ID 1, address 132 (Present Position), 4 bytes.
   ASSERT_TRUE(dxl::build_read(dxl::Protocol::v2, 1, 132, 4, p));
-  EXPECT_EQ(bytes(p), (Bytes{0xFF, 0xFF, 0xFD, 0x00, 0x01, 0x07, 0x00, 0x02, 0x84, 0x00, 0x04, 0x00, 0x1D, 0x15}));
+  EXPECT_EQ(bytes(p),
+            (Bytes{0xFF, 0xFF, 0xFD, 0x00, 0x01, 0x07, 0x00, 0x02, 0x84, 0x00, 0x04, 0x00, 0x1D, 0x15}));
 }
 
 TEST(Protocol2, DecodesEmanualPingStatus) {
   dxl::v2::Decoder d;
-  const auto got = feed(d, {0xFF, 0xFF, 0xFD, 0x00, 0x01, 0x07, 0x00, 0x55, 0x00, 0x06, 0x04, 0x26, 0x65, 0x5D});
+  const auto got =
+      feed(d, {0xFF, 0xFF, 0xFD, 0x00, 0x01, 0x07, 0x00, 0x55, 0x00, 0x06, 0x04, 0x26, 0x65, 0x5D});
   ASSERT_EQ(got.size(), 1U);
   EXPECT_EQ(got[0].id, 1);
   EXPECT_EQ(got[0].error, 0);
@@ -159,9 +164,12 @@ TEST(Protocol2, StuffingInsertsFdAndRoundTrips) {
 }
 
 TEST(Protocol2, StuffingEdgeCases) {
-  const std::vector<Bytes> cases = {
-      {0xFF, 0xFF, 0xFD, 0xFD}, {0xFF, 0xFF, 0xFF, 0xFD}, {0xFF, 0xFF, 0xFD, 0xFF, 0xFF, 0xFD},
-      {0xFD, 0xFD, 0xFD},       {0xFF, 0xFF},             {0xFF, 0xFF, 0xFD, 0xFD, 0xFD, 0xFF, 0xFF, 0xFD, 0xFD}};
+  const std::vector<Bytes> cases = {{0xFF, 0xFF, 0xFD, 0xFD},
+                                    {0xFF, 0xFF, 0xFF, 0xFD},
+                                    {0xFF, 0xFF, 0xFD, 0xFF, 0xFF, 0xFD},
+                                    {0xFD, 0xFD, 0xFD},
+                                    {0xFF, 0xFF},
+                                    {0xFF, 0xFF, 0xFD, 0xFD, 0xFD, 0xFF, 0xFF, 0xFD, 0xFD}};
   for (const auto& c : cases) {
     std::uint8_t st[64], un[64];
     const std::size_t n = dxl::v2::stuff(c, st);
@@ -178,11 +186,13 @@ TEST(Protocol2, InstructionLayouts) {
   const std::uint8_t goal[] = {0x00, 0x02, 0x00, 0x00};
   ASSERT_TRUE(dxl::build_write(dxl::Protocol::v2, 1, 116, goal, p));
   Bytes b = bytes(p);
-  EXPECT_EQ((Bytes(b.begin() + 4, b.end() - 2)), (Bytes{0x01, 0x09, 0x00, 0x03, 0x74, 0x00, 0x00, 0x02, 0x00, 0x00}));
+  EXPECT_EQ((Bytes(b.begin() + 4, b.end() - 2)),
+            (Bytes{0x01, 0x09, 0x00, 0x03, 0x74, 0x00, 0x00, 0x02, 0x00, 0x00}));
   const std::uint8_t ids[] = {1, 2};
   ASSERT_TRUE(dxl::build_sync_read(132, 4, ids, p));
   b = bytes(p);
-  EXPECT_EQ((Bytes(b.begin() + 4, b.end() - 2)), (Bytes{0xFE, 0x09, 0x00, 0x82, 0x84, 0x00, 0x04, 0x00, 0x01, 0x02}));
+  EXPECT_EQ((Bytes(b.begin() + 4, b.end() - 2)),
+            (Bytes{0xFE, 0x09, 0x00, 0x82, 0x84, 0x00, 0x04, 0x00, 0x01, 0x02}));
   const dxl::BulkReadEntry e[] = {{1, 132, 4}};
   ASSERT_TRUE(dxl::build_bulk_read(dxl::Protocol::v2, e, p));
   b = bytes(p);
@@ -224,7 +234,8 @@ TEST(Codecs, RandomRoundTripsWithGarbage) {
       }
       dxl::PacketBuffer p;
       const auto err = static_cast<std::uint8_t>(rng() % 0x80);
-      ASSERT_TRUE(proto == 1 ? dxl::v1::encode(5, err, params, p) : dxl::v2::encode_status(5, err, params, p));
+      ASSERT_TRUE(proto == 1 ? dxl::v1::encode(5, err, params, p)
+                             : dxl::v2::encode_status(5, err, params, p));
       const Bytes b = bytes(p);
       stream.insert(stream.end(), b.begin(), b.end());
       sent.push_back(params);
@@ -243,21 +254,24 @@ TEST(Codecs, RandomRoundTripsWithGarbage) {
     }
     ASSERT_EQ(got.size(), sent.size()) << "protocol " << proto;
     for (std::size_t i = 0; i < sent.size(); ++i) {
-      EXPECT_EQ(Bytes(got[i].params.begin(), got[i].params.begin() + static_cast<long>(got[i].n_params)), sent[i]);
+      EXPECT_EQ(Bytes(got[i].params.begin(), got[i].params.begin() + static_cast<long>(got[i].n_params)),
+                sent[i]);
     }
   }
 }
 
 // SRV-5: every error bit / number reported by name.
 TEST(StatusErrors, EveryBitHasItsName) {
-  const char* names[] = {"input voltage", "angle limit", "overheating", "range", "checksum", "overload", "instruction"};
+  const char* names[] = {"input voltage", "angle limit", "overheating", "range",
+                         "checksum",      "overload",    "instruction"};
   for (int bit = 0; bit < 7; ++bit) {
-    EXPECT_EQ(dxl::describe_status_error(dxl::Protocol::v1, static_cast<std::uint8_t>(1U << bit)), names[bit]);
+    EXPECT_EQ(dxl::describe_status_error(dxl::Protocol::v1, static_cast<std::uint8_t>(1U << bit)),
+              names[bit]);
   }
   EXPECT_EQ(dxl::describe_status_error(dxl::Protocol::v1, 0x24), "overheating|overload");
   EXPECT_EQ(dxl::describe_status_error(dxl::Protocol::v1, 0), "none");
-  const char* v2names[] = {"result fail", "instruction error", "CRC error", "data range error",
-                           "data length error", "data limit error", "access error"};
+  const char* v2names[] = {"result fail",       "instruction error", "CRC error",   "data range error",
+                           "data length error", "data limit error",  "access error"};
   for (std::uint8_t n = 1; n <= 7; ++n) {
     EXPECT_EQ(dxl::describe_status_error(dxl::Protocol::v2, n), v2names[n - 1]);
   }

@@ -1,4 +1,4 @@
-// MX-28 driver over a real PTY against FakeMx28 (SRV-9 .. SRV-15).
+// MX-28 driver over a real PTY against FakeMx28 (SRV-5, SRV-7, SRV-8, SRV-11 .. SRV-16).
 #include <gtest/gtest.h>
 
 #include <boost/asio/io_context.hpp>
@@ -70,7 +70,7 @@ AzServoCommand position(double rad) {
 
 }  // namespace
 
-// SRV-9: start-up on 1.0 — model check, Return Delay 0, wheel mode by angle limits, torque on.
+// SRV-11: start-up on 1.0 — model check, Return Delay 0, wheel mode by angle limits, torque on.
 TEST(Mx28P1, StartConfiguresWheelModeAndZeroReturnDelay) {
   Rig rig(1, cfg(dxl::Mx28Mode::velocity));
   const auto r = rig.servo->start();
@@ -108,7 +108,7 @@ TEST(Mx28P1, WrongModelIsAnError) {
   EXPECT_NE(r.error().find("expected 29"), std::string::npos);
 }
 
-// SRV-15: a missing servo names port, baud, id and protocol.
+// SRV-12: a missing servo names port, baud, id and protocol.
 TEST(Mx28P1, MissingServoNamesPortBaudIdProtocol) {
   auto c = cfg(dxl::Mx28Mode::velocity);
   c.id = 5;
@@ -121,7 +121,7 @@ TEST(Mx28P1, MissingServoNamesPortBaudIdProtocol) {
   EXPECT_NE(r.error().find("protocol 1.0"), std::string::npos);
 }
 
-// SRV-10: wheel speed units (0.114 rpm), gear ratio 1:2, direction bit 10.
+// SRV-13: wheel speed units (0.114 rpm), gear ratio 1:2, direction bit 10.
 TEST(Mx28P1, VelocityCommandScalingAndDirectionBit) {
   Rig rig(1, cfg(dxl::Mx28Mode::velocity));
   ASSERT_TRUE(rig.servo->start());
@@ -138,7 +138,7 @@ TEST(Mx28P1, VelocityCommandScalingAndDirectionBit) {
   EXPECT_EQ(rig.servo->counters().mode_mismatches, 1U);
 }
 
-// SRV-10: present position/speed/load/voltage/temperature in one read, scaled to joint units.
+// SRV-13: present position/speed/load/voltage/temperature in one read, scaled to joint units.
 TEST(Mx28P1, StateScaling) {
   Rig rig(1, cfg(dxl::Mx28Mode::velocity));
   ASSERT_TRUE(rig.servo->start());
@@ -169,7 +169,7 @@ TEST(Mx28P1, DirectionSignInvertsEverything) {
   EXPECT_EQ(rig.fake.commanded().moving_speed, 168U | 0x400U);
 }
 
-// SRV-11: the azimuth joint runs continuously through 360°, both ways, over many turns.
+// SRV-14: the azimuth joint runs continuously through 360°, both ways, over many turns.
 TEST(Mx28P1, ContinuousJointAcrossWrapBothWays) {
   Rig rig(1, cfg(dxl::Mx28Mode::velocity));
   rig.fake.set_present(4000, 0, 0, 120, 30);
@@ -217,7 +217,7 @@ TEST(Mx28P1, MultiTurnGoalIsInTheUnwrappedFrame) {
   EXPECT_EQ(rig.fake.commanded().goal_position, -4096);
 }
 
-// SRV-12: every 1.0 error bit is counted and surfaces in the state.
+// SRV-5: every 1.0 error bit is counted and surfaces in the state.
 TEST(Mx28P1, EveryHardwareErrorBitIsCountedAndReported) {
   Rig rig(1, cfg(dxl::Mx28Mode::velocity));
   ASSERT_TRUE(rig.servo->start());
@@ -240,7 +240,7 @@ TEST(Mx28P1, EveryHardwareErrorBitIsCountedAndReported) {
   EXPECT_TRUE(rig.servo->read_state_sync());
 }
 
-// SRV-13: safe stop — velocity 0 then torque off.
+// SRV-15: safe stop — velocity 0 then torque off.
 TEST(Mx28P1, SafeStopZeroesSpeedThenTorqueOff) {
   Rig rig(1, cfg(dxl::Mx28Mode::velocity));
   ASSERT_TRUE(rig.servo->start());
@@ -268,7 +268,7 @@ TEST(Mx28P1, TorqueOffCommandAndReenable) {
   EXPECT_TRUE(rig.fake.commanded().torque_on);
 }
 
-// SRV-14: a servo that reset (RAM back to defaults) is detected by the rolling check and
+// SRV-16: a servo that reset (RAM back to defaults) is detected by the rolling check and
 // re-configured.
 TEST(Mx28P1, ResetServoIsReconfigured) {
   auto c = cfg(dxl::Mx28Mode::velocity);
@@ -376,7 +376,7 @@ TEST(Mx28P2, SafeStopZeroesVelocityThenTorqueOff) {
   EXPECT_FALSE(rig.fake.commanded().torque_on);
 }
 
-// SRV-8: the I/O thread runs the io_context; cycles complete asynchronously, round trip measured.
+// SRV-7, SRV-8: the I/O thread runs the io_context; cycles complete asynchronously, round trip measured.
 TEST(Mx28Async, CyclesOnTheIoThread) {
   Rig rig(1, cfg(dxl::Mx28Mode::velocity));
   ASSERT_TRUE(rig.servo->start());

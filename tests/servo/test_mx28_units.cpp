@@ -1,4 +1,4 @@
-// MX-28 unit conversions and the continuous-angle unwrapper (SRV-9, SRV-10).
+// MX-28 unit conversions and the continuous-angle unwrapper (SRV-13, SRV-14).
 #include <gtest/gtest.h>
 
 #include "drivers/servo/dynamixel/mx28_registers.hpp"
@@ -38,12 +38,12 @@ TEST(Mx28Units, P2VelocityTwoComplementAndClamp) {
 TEST(Mx28Units, Unwrap12BitAcrossZeroBothWays) {
   mx::PositionUnwrapper u(12);
   EXPECT_EQ(u.update(4090), 4090);
-  EXPECT_EQ(u.update(5), 4096 + 5);     // forward through 4095 -> 0
-  EXPECT_EQ(u.update(4000), 4000);      // back again
+  EXPECT_EQ(u.update(5), 4096 + 5);  // forward through 4095 -> 0
+  EXPECT_EQ(u.update(4000), 4000);   // back again
   EXPECT_EQ(u.update(10), 4106);
   EXPECT_EQ(u.update(4095), 4095);
   EXPECT_EQ(u.update(3000), 3000);
-  EXPECT_EQ(u.update(0), 4096);         // delta 1096 forward
+  EXPECT_EQ(u.update(0), 4096);  // delta 1096 forward
   // Many turns backwards in 1000-count steps.
   std::int64_t expect = 4096;
   std::uint32_t raw = 0;

@@ -1,4 +1,4 @@
-// Sysfs PWM elevation servo against a fake sysfs tree (SRV-16 .. SRV-19).
+// Sysfs PWM elevation servo against a fake sysfs tree (SRV-17 .. SRV-20).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -34,7 +34,7 @@ ElServoCommand el(double deg, bool enable = true) {
 
 }  // namespace
 
-// SRV-16: export, period before duty, duty in ns, enable.
+// SRV-17: export, period before duty, duty in ns, enable.
 TEST(PwmServo, ExportsAndWritesPeriodDutyEnable) {
   FakeSysfsPwm fake;
   auto s = pwm::PwmServo::open(config(fake));
@@ -54,7 +54,7 @@ TEST(PwmServo, ExportsAndWritesPeriodDutyEnable) {
   EXPECT_EQ(fake.read(0).duty_ns, 1'100'000);  // a shorter value overwrites a longer one cleanly
 }
 
-// SRV-17: hard limits 0–85°, clamped and counted.
+// SRV-19: hard limits 0–85°, clamped and counted.
 TEST(PwmServo, ClampsToElevationLimits) {
   FakeSysfsPwm fake;
   auto s = pwm::PwmServo::open(config(fake));
@@ -80,7 +80,7 @@ TEST(PwmServo, PulseLimitsClampACalibrationThatOvershoots) {
   EXPECT_EQ(s->counters().pulse_clamped, 1U);
 }
 
-// SRV-18: per-servo calibration table.
+// SRV-19: per-servo calibration table.
 TEST(PwmServo, CalibrationTableIsPiecewiseLinear) {
   pwm::PwmServoCalibration cal;
   cal.table = {{0.0, 1100.0}, {30.0, 1400.0}, {90.0, 1900.0}};
@@ -94,7 +94,7 @@ TEST(PwmServo, CalibrationTableIsPiecewiseLinear) {
   EXPECT_FALSE(pwm::PwmServo::open(c));
 }
 
-// SRV-19: already exported, and the udev race (pwmN/ appears late).
+// SRV-18: already exported, and the udev race (pwmN/ appears late).
 TEST(PwmServo, ToleratesAlreadyExportedChannel) {
   FakeSysfsPwm fake;
   fake.export_now(1);

@@ -135,8 +135,9 @@ void Bus::start_attempt() {
     return;
   }
   result_.t_sent_ns = mono_now_ns();
-  boost::asio::async_write(port_, boost::asio::buffer(tx_.bytes.data(), tx_.size),
-                           [this, gen](const boost::system::error_code& ec, std::size_t) { on_written(gen, ec); });
+  boost::asio::async_write(
+      port_, boost::asio::buffer(tx_.bytes.data(), tx_.size),
+      [this, gen](const boost::system::error_code& ec, std::size_t) { on_written(gen, ec); });
 }
 
 void Bus::on_written(std::uint64_t gen, const boost::system::error_code& ec) {

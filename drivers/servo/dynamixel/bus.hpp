@@ -30,8 +30,8 @@
 namespace pointing::drivers::dynamixel {
 
 struct BusConfig {
-  std::string port;               // "/dev/ttyUSB0" (U2D2), "/dev/ttyAMA1", or a PTY in tests
-  unsigned baud = 1'000'000;      // MX-28 P1.0 value 1 / P2.0 value 3 = 1 Mbps (HARDWARE.md §6.2, 6.3)
+  std::string port;           // "/dev/ttyUSB0" (U2D2), "/dev/ttyAMA1", or a PTY in tests
+  unsigned baud = 1'000'000;  // MX-28 P1.0 value 1 / P2.0 value 3 = 1 Mbps (HARDWARE.md §6.2, 6.3)
   Protocol protocol = Protocol::v1;
   std::int64_t timeout_ns = 0;    // per attempt; 0 = DynamixelSDK-style formula (see bus.cpp)
   int latency_timer_ms = 1;       // USB adapter latency timer assumed by the formula (udev rule)
@@ -41,9 +41,9 @@ struct BusConfig {
 
 enum class BusStatus : std::uint8_t {
   ok = 0,
-  timeout,          // no status packet after all attempts
-  busy,             // a transaction is already in flight
-  io_error,         // read/write failed (device unplugged, port closed)
+  timeout,   // no status packet after all attempts
+  busy,      // a transaction is already in flight
+  io_error,  // read/write failed (device unplugged, port closed)
   not_open,
   direction_error,  // the GPIO direction line could not be switched
 };
@@ -51,9 +51,9 @@ const char* to_string(BusStatus s) noexcept;
 
 struct TransactionResult {
   BusStatus status = BusStatus::not_open;
-  StatusPacket packet{};          // valid when status == ok and a reply was expected
-  std::int64_t t_sent_ns = 0;     // last attempt: write queued
-  std::int64_t t_received_ns = 0; // status packet complete (or write done, if no reply expected)
+  StatusPacket packet{};           // valid when status == ok and a reply was expected
+  std::int64_t t_sent_ns = 0;      // last attempt: write queued
+  std::int64_t t_received_ns = 0;  // status packet complete (or write done, if no reply expected)
   std::int64_t round_trip_ns = 0;
   int attempts = 0;
 };
@@ -63,13 +63,13 @@ struct BusCounters {
   std::uint64_t ok = 0;
   std::uint64_t attempt_timeouts = 0;  // each attempt that timed out
   std::uint64_t retries = 0;
-  std::uint64_t failed = 0;            // transactions that ended not ok
+  std::uint64_t failed = 0;  // transactions that ended not ok
   std::uint64_t busy_rejects = 0;
   std::uint64_t io_errors = 0;
   std::uint64_t direction_errors = 0;
   std::uint64_t echo_bytes_dropped = 0;
-  std::uint64_t echo_mismatches = 0;   // expected our echo, heard something else
-  std::uint64_t unexpected_id = 0;     // valid status from another ID
+  std::uint64_t echo_mismatches = 0;  // expected our echo, heard something else
+  std::uint64_t unexpected_id = 0;    // valid status from another ID
 };
 
 class Bus {

@@ -73,7 +73,8 @@ bool build_sync_write(Protocol p, std::uint16_t address, std::uint16_t length,
                       std::span<const SyncWriteEntry> entries, PacketBuffer& out) noexcept {
   Params params{};
   std::size_t n = 0;
-  if (length == 0 || entries.empty() || !put_field(p, address, params, n) || !put_field(p, length, params, n)) {
+  if (length == 0 || entries.empty() || !put_field(p, address, params, n) ||
+      !put_field(p, length, params, n)) {
     return fail(out);
   }
   for (const auto& e : entries) {

@@ -67,7 +67,8 @@ Mx28::Mx28(Bus& bus, Mx28Config config)
 
 std::string Mx28::where() const {
   return "MX-28 id " + std::to_string(config_.id) + " on " + bus_.config().port + " @ " +
-         std::to_string(bus_.config().baud) + " bps, protocol " + (protocol() == Protocol::v1 ? "1.0" : "2.0");
+         std::to_string(bus_.config().baud) + " bps, protocol " +
+         (protocol() == Protocol::v1 ? "1.0" : "2.0");
 }
 
 mx28::Item Mx28::torque_item() const noexcept {
@@ -138,25 +139,26 @@ void Mx28::async_write_list(const WriteList& list, std::size_t n, std::size_t i,
 void Mx28::async_read(mx28::Item item, std::function<void(const Result<StatusPacket, Mx28Error>&)> done) {
   PacketBuffer pkt;
   build_read(protocol(), config_.id, item.address, item.size, pkt);
-  const bool started = bus_.async_transact(pkt, config_.id, true, [this, item, done](const TransactionResult& r) {
-    if (r.status != BusStatus::ok) {
-      ++counters_.bus_failures;
-      done(bus_error(r.status));
-      return;
-    }
-    on_status(r.packet);
-    if (status_rejects_instruction(protocol(), r.packet.error)) {
-      ++counters_.rejected;
-      done(Unexpected{Mx28Error{Mx28Error::Kind::rejected, BusStatus::ok, r.packet.error}});
-      return;
-    }
-    if (r.packet.n_params != item.size) {
-      ++counters_.bad_replies;
-      done(Unexpected{Mx28Error{Mx28Error::Kind::bad_reply, BusStatus::ok, 0}});
-      return;
-    }
-    done(r.packet);
-  });
+  const bool started =
+      bus_.async_transact(pkt, config_.id, true, [this, item, done](const TransactionResult& r) {
+        if (r.status != BusStatus::ok) {
+          ++counters_.bus_failures;
+          done(bus_error(r.status));
+          return;
+        }
+        on_status(r.packet);
+        if (status_rejects_instruction(protocol(), r.packet.error)) {
+          ++counters_.rejected;
+          done(Unexpected{Mx28Error{Mx28Error::Kind::rejected, BusStatus::ok, r.packet.error}});
+          return;
+        }
+        if (r.packet.n_params != item.size) {
+          ++counters_.bad_replies;
+          done(Unexpected{Mx28Error{Mx28Error::Kind::bad_reply, BusStatus::ok, 0}});
+          return;
+        }
+        done(r.packet);
+      });
   if (!started) {
     done(Unexpected{Mx28Error{Mx28Error::Kind::busy, BusStatus::busy, 0}});
   }
@@ -251,7 +253,8 @@ Result<void, std::string> Mx28::start() {
     ident_r = r;
     done = true;
   });
-  const std::int64_t step_timeout_ns = (bus_.config().retries + 1) * bus_.attempt_timeout_ns(16) + 100'000'000LL;
+  const std::int64_t step_timeout_ns =
+      (bus_.config().retries + 1) * bus_.attempt_timeout_ns(16) + 100'000'000LL;
   if (!run_until(done, step_timeout_ns) || !ident_r) {
     return Unexpected{where() + ": reading the model number failed" +
                       (ident_r ? std::string() : ": " + describe(ident_r.error(), protocol()))};
@@ -261,7 +264,8 @@ Result<void, std::string> Mx28::start() {
   const std::uint16_t expected = protocol() == Protocol::v1 ? p1::kModelNumber : p2::kModelNumber;
   if (model_number_ != expected) {
     return Unexpected{where() + ": model number " + std::to_string(model_number_) + ", expected " +
-                      std::to_string(expected) + " (MX-28" + (protocol() == Protocol::v1 ? "" : "(2.0)") + ")"};
+                      std::to_string(expected) + " (MX-28" + (protocol() == Protocol::v1 ? "" : "(2.0)") +
+                      ")"};
   }
 
   // Torque off first: 2.0 refuses EEPROM writes while torque is on (§6.3 notes).
@@ -294,7 +298,8 @@ Result<void, std::string> Mx28::start() {
       done = true;
     });
     if (!run_until(done, step_timeout_ns) || !rb) {
-      return Unexpected{where() + ": configuration read-back failed at address " + std::to_string(cfg[i].item.address)};
+      return Unexpected{where() + ": configuration read-back failed at address " +
+                        std::to_string(cfg[i].item.address)};
     }
     std::uint32_t got = 0;
     for (std::size_t b = 0; b < cfg[i].item.size; ++b) {
@@ -317,7 +322,8 @@ Result<void, std::string> Mx28::start() {
     const mx28::Item goal = protocol() == Protocol::v1 ? p1::goal_position : p2::goal_position;
     list[n++] = {goal, to_register(unwrap_.to_raw_frame(unwrap_.continuous()), goal.size)};
   } else if (config_.mode == Mx28Mode::velocity) {
-    list[n++] = protocol() == Protocol::v1 ? ConfigEntry{p1::moving_speed, 0} : ConfigEntry{p2::goal_velocity, 0};
+    list[n++] =
+        protocol() == Protocol::v1 ? ConfigEntry{p1::moving_speed, 0} : ConfigEntry{p2::goal_velocity, 0};
   }
   if (config_.mode != Mx28Mode::pwm) {
     list[n++] = {torque_item(), 1};
@@ -339,7 +345,8 @@ Result<void, std::string> Mx28::safe_stop() {
   std::size_t n = 0;
   if (config_.mode == Mx28Mode::velocity) {
     // Wheel mode: Moving Speed 0 stops (HARDWARE.md §6.2); 2.0: Goal Velocity 0.
-    list[n++] = protocol() == Protocol::v1 ? ConfigEntry{p1::moving_speed, 0} : ConfigEntry{p2::goal_velocity, 0};
+    list[n++] =
+        protocol() == Protocol::v1 ? ConfigEntry{p1::moving_speed, 0} : ConfigEntry{p2::goal_velocity, 0};
   } else if (unwrap_.initialised() && config_.mode != Mx28Mode::pwm) {
     // Position modes: Moving Speed 0 would mean "maximum speed" — hold the present position.
     const mx28::Item goal = protocol() == Protocol::v1 ? p1::goal_position : p2::goal_position;
@@ -484,7 +491,8 @@ void Mx28::reconfigure_async(DoneHandler done) {
     list[n++] = cfg[i];
   }
   if (config_.mode == Mx28Mode::velocity) {
-    list[n++] = protocol() == Protocol::v1 ? ConfigEntry{p1::moving_speed, 0} : ConfigEntry{p2::goal_velocity, 0};
+    list[n++] =
+        protocol() == Protocol::v1 ? ConfigEntry{p1::moving_speed, 0} : ConfigEntry{p2::goal_velocity, 0};
   } else if (config_.mode != Mx28Mode::pwm) {
     const mx28::Item goal = protocol() == Protocol::v1 ? p1::goal_position : p2::goal_position;
     list[n++] = {goal, to_register(unwrap_.to_raw_frame(unwrap_.continuous()), goal.size)};
@@ -512,8 +520,9 @@ void Mx28::async_command(const AzServoCommand& cmd, DoneHandler done) {
         return;
       }
       const double horn_rpm = sign * mx28::rps_to_rpm(cmd.joint_rate_rps) * config_.gear_ratio;
-      const auto enc = protocol() == Protocol::v1 ? mx28::encode_p1_wheel_speed(horn_rpm)
-                                                  : mx28::encode_p2_velocity(horn_rpm, config_.velocity_limit_units);
+      const auto enc = protocol() == Protocol::v1
+                           ? mx28::encode_p1_wheel_speed(horn_rpm)
+                           : mx28::encode_p2_velocity(horn_rpm, config_.velocity_limit_units);
       counters_.clamped_commands += enc.clamped ? 1 : 0;
       if (!torque_on_) {
         list[n++] = {torque_item(), 1};

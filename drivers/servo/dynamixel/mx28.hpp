@@ -35,13 +35,13 @@ const char* to_string(Mx28Mode m) noexcept;
 struct Mx28Config {
   std::uint8_t id = 1;
   Mx28Mode mode = Mx28Mode::velocity;
-  double gear_ratio = 2.0;          // horn revolutions per joint revolution (paper: 1:2 external)
-  int direction_sign = 1;           // +1: joint angle grows with servo CCW counts; -1 inverts
-  std::int64_t zero_offset_counts = 0;  // continuous horn count at joint angle 0
-  bool zero_return_delay = true;    // Return Delay Time 0 (default 250 = 500 µs), issue 4 item 9
+  double gear_ratio = 2.0;                // horn revolutions per joint revolution (paper: 1:2 external)
+  int direction_sign = 1;                 // +1: joint angle grows with servo CCW counts; -1 inverts
+  std::int64_t zero_offset_counts = 0;    // continuous horn count at joint angle 0
+  bool zero_return_delay = true;          // Return Delay Time 0 (default 250 = 500 µs), issue 4 item 9
   double position_speed_limit_rpm = 0.0;  // 1.0 position modes: Moving Speed (0 → firmware max)
   std::int32_t velocity_limit_units = mx28::p2::kVelocityLimitDefault;  // 2.0 goal clamp
-  int verify_every_n_reads = 50;    // 0 disables the in-flight config check
+  int verify_every_n_reads = 50;  // 0 disables the in-flight config check
 };
 
 struct Mx28Error {
@@ -62,7 +62,7 @@ struct Mx28Counters {
   std::uint64_t config_mismatches = 0;
   std::uint64_t reconfigurations = 0;
   std::uint64_t status_with_error = 0;
-  std::array<std::uint64_t, 7> v1_error_bit{};  // per 1.0 ERROR bit (index = bit number)
+  std::array<std::uint64_t, 7> v1_error_bit{};     // per 1.0 ERROR bit (index = bit number)
   std::array<std::uint64_t, 8> v2_error_number{};  // per 2.0 error number
   std::uint64_t v2_alerts = 0;
 };

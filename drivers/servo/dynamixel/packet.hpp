@@ -18,12 +18,12 @@ enum class Instruction : std::uint8_t {
   reg_write = 0x04,
   action = 0x05,
   factory_reset = 0x06,
-  reboot = 0x08,         // 2.0 only
-  status = 0x55,         // 2.0 status packet marker
-  sync_read = 0x82,      // 2.0 only
+  reboot = 0x08,     // 2.0 only
+  status = 0x55,     // 2.0 status packet marker
+  sync_read = 0x82,  // 2.0 only
   sync_write = 0x83,
   bulk_read = 0x92,
-  bulk_write = 0x93,     // 2.0 only
+  bulk_write = 0x93,  // 2.0 only
 };
 
 inline constexpr std::uint8_t kBroadcastId = 0xFE;  // all execute, none reply (2.0 PING excepted)
@@ -56,9 +56,9 @@ struct StatusPacket {
 struct DecoderStats {
   std::uint64_t bytes_in = 0;
   std::uint64_t packets_ok = 0;
-  std::uint64_t checksum_errors = 0;   // 1.0 checksum or 2.0 CRC mismatch
-  std::uint64_t malformed = 0;         // bad length/ID/error byte, oversize, non-status 2.0 frame
-  std::uint64_t bytes_discarded = 0;   // bytes dropped while resynchronising
+  std::uint64_t checksum_errors = 0;  // 1.0 checksum or 2.0 CRC mismatch
+  std::uint64_t malformed = 0;        // bad length/ID/error byte, oversize, non-status 2.0 frame
+  std::uint64_t bytes_discarded = 0;  // bytes dropped while resynchronising
 };
 
 // Little-endian helpers (both protocols put multi-byte fields low byte first).

@@ -34,8 +34,8 @@ Result<PwmServo, std::string> PwmServo::open(const PwmServoConfig& c) {
     return Unexpected{std::string("PWM servo limits: need min < max and pulses > 0")};
   }
   if (c.max_pulse_us * 1000.0 > static_cast<double>(c.pwm.period_ns)) {
-    return Unexpected{"PWM servo: max pulse " + std::to_string(c.max_pulse_us) + " us does not fit the period " +
-                      std::to_string(c.pwm.period_ns) + " ns"};
+    return Unexpected{"PWM servo: max pulse " + std::to_string(c.max_pulse_us) +
+                      " us does not fit the period " + std::to_string(c.pwm.period_ns) + " ns"};
   }
   auto pwm = SysfsPwm::open(c.pwm);
   if (!pwm) {

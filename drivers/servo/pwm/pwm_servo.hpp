@@ -19,7 +19,7 @@
 namespace pointing::drivers::pwm {
 
 struct PwmServoCalibration {
-  double pulse_at_0deg_us = 1000.0;   // bench-calibrate per servo
+  double pulse_at_0deg_us = 1000.0;  // bench-calibrate per servo
   double pulse_at_90deg_us = 2000.0;
   // Optional (joint_deg, pulse_us) table, strictly increasing in angle; overrides the two points.
   std::vector<std::pair<double, double>> table;
@@ -28,9 +28,9 @@ struct PwmServoCalibration {
 struct PwmServoConfig {
   SysfsPwmConfig pwm;
   PwmServoCalibration calibration;
-  double min_joint_deg = 0.0;   // elevation hard limits (issue 4 item 5: 0–85°)
+  double min_joint_deg = 0.0;  // elevation hard limits (issue 4 item 5: 0–85°)
   double max_joint_deg = 85.0;
-  double min_pulse_us = 1000.0; // electrical limits (HARDWARE.md §7.2; widen only after bench check)
+  double min_pulse_us = 1000.0;  // electrical limits (HARDWARE.md §7.2; widen only after bench check)
   double max_pulse_us = 2000.0;
 };
 

@@ -102,7 +102,8 @@ Result<SysfsPwm, std::string> SysfsPwm::open(const SysfsPwmConfig& c) {
     write_value(p.duty_fd_, 0);
   }
   if (!write_value(p.period_fd_, c.period_ns)) {
-    return Unexpected{where + ": writing period " + std::to_string(c.period_ns) + " ns failed: " + std::strerror(errno)};
+    return Unexpected{where + ": writing period " + std::to_string(c.period_ns) +
+                      " ns failed: " + std::strerror(errno)};
   }
   // Not every chip supports polarity; "normal" is the reset value, so a refusal is harmless.
   write_path(p.dir_ + "/polarity", "normal\n", &err);

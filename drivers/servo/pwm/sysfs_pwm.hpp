@@ -19,8 +19,8 @@ const char* to_string(PwmError e) noexcept;
 
 struct SysfsPwmConfig {
   std::string root = "/sys/class/pwm";
-  unsigned chip = 0;     // pwmchipN (Pi 4: 0; Pi 5: 2 — PLATFORM.md §1)
-  unsigned channel = 0;  // pwmX
+  unsigned chip = 0;                    // pwmchipN (Pi 4: 0; Pi 5: 2 — PLATFORM.md §1)
+  unsigned channel = 0;                 // pwmX
   std::int64_t period_ns = 20'000'000;  // 50 Hz analog-servo frame (HARDWARE.md §7.1)
   std::int64_t export_wait_ns = 2'000'000'000;
 };

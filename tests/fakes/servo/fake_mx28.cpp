@@ -132,8 +132,8 @@ void FakeMx28::set_table_value(std::uint16_t address, std::uint8_t size, std::ui
   }
 }
 
-void FakeMx28::set_present(std::int32_t position, std::int32_t speed, std::int32_t load, std::uint16_t voltage_x10,
-                           std::uint8_t temp_c) {
+void FakeMx28::set_present(std::int32_t position, std::int32_t speed, std::int32_t load,
+                           std::uint16_t voltage_x10, std::uint8_t temp_c) {
   std::lock_guard lock(mutex_);
   const auto u = [](std::int32_t v) { return static_cast<std::uint32_t>(v); };
   if (opt_.protocol == 1) {
@@ -172,7 +172,9 @@ FakeMx28::Commanded FakeMx28::commanded() const {
   if (opt_.protocol == 1) {
     const auto cw = table_value(reg1::cw_angle_limit.address, 2);
     const auto ccw = table_value(reg1::ccw_angle_limit.address, 2);
-    c.mode = (cw == 0 && ccw == 0) ? Mode::wheel : (cw == 4095 && ccw == 4095) ? Mode::multi_turn : Mode::joint;
+    c.mode = (cw == 0 && ccw == 0)         ? Mode::wheel
+             : (cw == 4095 && ccw == 4095) ? Mode::multi_turn
+                                           : Mode::joint;
     c.torque_on = table_value(reg1::torque_enable.address, 1) != 0;
     c.goal_position = static_cast<std::int16_t>(table_value(reg1::goal_position.address, 2));
     c.moving_speed = table_value(reg1::moving_speed.address, 2);
@@ -272,7 +274,8 @@ bool FakeMx28::parse_v1(std::vector<std::uint8_t>& rx) {
       reply(kV1Checksum, {});
     }
   } else {
-    execute(id, rx[4], std::vector<std::uint8_t>(rx.begin() + 5, rx.begin() + static_cast<std::ptrdiff_t>(total - 1)));
+    execute(id, rx[4],
+            std::vector<std::uint8_t>(rx.begin() + 5, rx.begin() + static_cast<std::ptrdiff_t>(total - 1)));
   }
   rx.erase(rx.begin(), rx.begin() + static_cast<std::ptrdiff_t>(total));
   return true;
@@ -391,7 +394,8 @@ void FakeMx28::execute(std::uint8_t id, std::uint8_t inst, const std::vector<std
           error |= v1 ? kV1Range : kV2Access;
           break;
         }
-        out.assign(table_.begin() + static_cast<std::ptrdiff_t>(a), table_.begin() + static_cast<std::ptrdiff_t>(a + n));
+        out.assign(table_.begin() + static_cast<std::ptrdiff_t>(a),
+                   table_.begin() + static_cast<std::ptrdiff_t>(a + n));
         break;
       }
       case kInstWrite: {
@@ -430,8 +434,10 @@ void FakeMx28::execute(std::uint8_t id, std::uint8_t inst, const std::vector<std
         const std::size_t stride = v1 ? 3 : 5;
         for (std::size_t i = v1 ? 1 : 0; i + stride <= params.size(); i += stride) {
           const std::uint8_t eid = v1 ? params[i + 1] : params[i];
-          const std::size_t a = v1 ? params[i + 2] : static_cast<std::size_t>(params[i + 1] | (params[i + 2] << 8));
-          const std::size_t n = v1 ? params[i] : static_cast<std::size_t>(params[i + 3] | (params[i + 4] << 8));
+          const std::size_t a =
+              v1 ? params[i + 2] : static_cast<std::size_t>(params[i + 1] | (params[i + 2] << 8));
+          const std::size_t n =
+              v1 ? params[i] : static_cast<std::size_t>(params[i + 3] | (params[i + 4] << 8));
           if (eid == opt_.id && address_ok(a, n)) {
             out.assign(table_.begin() + static_cast<std::ptrdiff_t>(a),
                        table_.begin() + static_cast<std::ptrdiff_t>(a + n));
@@ -504,7 +510,13 @@ void FakeMx28::reply(std::uint8_t error, const std::vector<std::uint8_t>& params
       }
     }
     const std::size_t len = stuffed.size() + 2;
-    pkt = {0xFF, 0xFF, 0xFD, 0x00, opt_.id, static_cast<std::uint8_t>(len & 0xFF), static_cast<std::uint8_t>(len >> 8)};
+    pkt = {0xFF,
+           0xFF,
+           0xFD,
+           0x00,
+           opt_.id,
+           static_cast<std::uint8_t>(len & 0xFF),
+           static_cast<std::uint8_t>(len >> 8)};
     pkt.insert(pkt.end(), stuffed.begin(), stuffed.end());
     const std::uint16_t crc = crc_bitwise(pkt.data(), pkt.size());
     pkt.push_back(static_cast<std::uint8_t>(crc & 0xFF));

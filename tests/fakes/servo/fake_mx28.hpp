@@ -20,10 +20,10 @@ namespace pointing::testing {
 class FakeMx28 {
  public:
   struct Options {
-    int protocol = 1;            // 1 or 2
+    int protocol = 1;  // 1 or 2
     std::uint8_t id = 1;
     std::uint8_t firmware = 41;
-    bool echo = false;           // one-wire adapter: every byte the host writes is heard back
+    bool echo = false;                      // one-wire adapter: every byte the host writes is heard back
     std::int64_t extra_reply_delay_ns = 0;  // on top of Return Delay Time
   };
 
@@ -67,10 +67,10 @@ class FakeMx28 {
 
   // Fault injection.
   void set_silent(bool silent) noexcept { silent_ = silent; }
-  void set_hardware_error(std::uint8_t bits);       // 1.0: OR'ed into ERROR; 2.0: HW Error Status + alert
+  void set_hardware_error(std::uint8_t bits);  // 1.0: OR'ed into ERROR; 2.0: HW Error Status + alert
   void corrupt_next_replies(int n) noexcept { corrupt_replies_ = n; }
   void drop_next_replies(int n) noexcept { drop_replies_ = n; }
-  void power_cycle();                               // RAM back to defaults (torque off)
+  void power_cycle();  // RAM back to defaults (torque off)
 
   Counters counters() const;
   std::vector<std::vector<std::uint8_t>> instructions_seen() const;  // raw, in arrival order

@@ -1,0 +1,44 @@
+#include "daemon/telemetry/file_io.hpp"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+
+namespace pointing::telemetry {
+
+int PosixLogFileIo::create(const std::string& path, int& fd_out) {
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+  if (fd < 0) return errno;
+  fd_out = fd;
+  return 0;
+}
+
+int PosixLogFileIo::write_all(int fd, const void* data, std::size_t n) {
+  const auto* p = static_cast<const char*>(data);
+  while (n > 0) {
+    const ssize_t w = ::write(fd, p, n);
+    if (w < 0) {
+      if (errno == EINTR) continue;
+      return errno;
+    }
+    if (w == 0) return EIO;
+    p += w;
+    n -= static_cast<std::size_t>(w);
+  }
+  return 0;
+}
+
+int PosixLogFileIo::datasync(int fd) { return ::fdatasync(fd) == 0 ? 0 : errno; }
+
+int PosixLogFileIo::close(int fd) { return ::close(fd) == 0 ? 0 : errno; }
+
+int PosixLogFileIo::sync_dir(const std::string& dir) {
+  const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd < 0) return errno;
+  const int rc = ::fsync(fd) == 0 ? 0 : errno;
+  ::close(fd);
+  return rc;
+}
+
+}  // namespace pointing::telemetry

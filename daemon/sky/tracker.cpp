@@ -16,11 +16,6 @@ constexpr double kRateHalfStepS = 0.25;  // central difference half-step for az/
 constexpr std::int64_t kRateHalfStepNs = 250'000'000;
 constexpr std::int64_t kCirsRateBaseNs = 1'000'000'000;  // bodies: CIRS direction at t0 and t0 + 1 s
 
-struct Context {
-  TimeScales ts;
-  RefractionInputs refr;
-};
-
 // eraApco13 (ICRS-capable context incl. the observer's barycentric state) or eraApio13 (CIRS-only
 // context with diurnal aberration) for utc; returns the ERFA status (+1 = dubious year).
 int make_astrom(bool cirs_only, std::int64_t utc_ns, const Site& site, const RefractionInputs& r,

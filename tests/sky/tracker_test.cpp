@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <new>
+#include <type_traits>
 
 #include <gtest/gtest.h>
 
@@ -94,6 +95,10 @@ TEST(Tracker, PropagateAndFullUpdateDoNotAllocate) {
     EXPECT_EQ(after - before, 0) << to_string(target.kind);
   }
 }
+
+// The daemon publishes the Tracker from the sky thread to the control tick through a seqlock,
+// which needs a plain copy.
+static_assert(std::is_trivially_copyable_v<Tracker>);
 
 TEST(Tracker, PropagateBeforeUpdateIsAnError) {
   Tracker tr;

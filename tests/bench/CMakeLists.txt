@@ -1,0 +1,16 @@
+# The bench (issue 6, README.md): world model, report, the pointing-bench device host and its tests.
+# Needs the fakes, models and sky; skipped (with a message) until they have all landed.
+foreach(t pointing_disturbance pointing_servo_models pointing_sensor_models pointing_sky pointing_fake_i2c
+          pointing_fake_servo pointing_fake_gps)
+  if(NOT TARGET ${t})
+    message(STATUS "tests/bench: ${t} not available yet; bench not built")
+    return()
+  endif()
+endforeach()
+
+add_subdirectory(world)
+add_subdirectory(report)
+
+pointing_add_test(NAME bench_metrics_tests SOURCES tests/metrics_test.cpp LIBS pointing_bench_report)
+pointing_add_test(NAME bench_world_tests SOURCES tests/world_test.cpp tests/sensor_noise_test.cpp
+                  LIBS pointing_bench_world pointing_bench_report)

@@ -1,0 +1,108 @@
+#include "tests/bench/report/metrics.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace pointing::bench {
+namespace {
+constexpr double kRadToDeg = 180.0 / std::numbers::pi;
+}
+
+double percentile(std::vector<double> values, double p) {
+  if (values.empty()) return 0.0;
+  std::sort(values.begin(), values.end());
+  const double pos = std::clamp(p, 0.0, 100.0) / 100.0 * static_cast<double>(values.size() - 1);
+  const auto lo = static_cast<std::size_t>(std::floor(pos));
+  const std::size_t hi = std::min(lo + 1, values.size() - 1);
+  const double frac = pos - static_cast<double>(lo);
+  return values[lo] + frac * (values[hi] - values[lo]);
+}
+
+Eigen::Vector2d camera_centroid_deg(const Eigen::Vector3d& boresight_ned, const Eigen::Vector3d& target_ned) {
+  const Eigen::Vector3d b = boresight_ned.normalized();
+  // Right = horizontal direction of increasing azimuth; up completes the frame (b, right, up).
+  Eigen::Vector3d right = Eigen::Vector3d::UnitZ().cross(b);
+  if (right.norm() < 1e-9) right = Eigen::Vector3d::UnitY();
+  right.normalize();
+  const Eigen::Vector3d up = right.cross(b).normalized();
+  const double along = target_ned.dot(b);
+  return Eigen::Vector2d(std::atan2(target_ned.dot(right), along), std::atan2(target_ned.dot(up), along)) *
+         kRadToDeg;
+}
+
+std::optional<double> stability_rms_deg(const std::vector<TruthSample>& series, double camera_period_s,
+                                        std::vector<Eigen::Vector2d>* centroids) {
+  if (series.empty() || camera_period_s <= 0.0) return std::nullopt;
+  std::vector<Eigen::Vector2d> frames;
+  double next_t = series.front().t_s;
+  for (const TruthSample& s : series) {
+    if (s.t_s + 1e-9 < next_t) continue;
+    frames.push_back(camera_centroid_deg(s.boresight_ned, s.target_ned));
+    next_t += camera_period_s;
+  }
+  if (centroids) *centroids = frames;
+  if (frames.size() < 2) return std::nullopt;
+  double sum = 0.0;
+  for (std::size_t i = 1; i < frames.size(); ++i) sum += (frames[i] - frames[0]).squaredNorm();
+  return std::sqrt(sum / static_cast<double>(frames.size() - 1));
+}
+
+PointingMetrics compute_metrics(const std::vector<TruthSample>& series, double camera_period_s,
+                                double settle_s) {
+  PointingMetrics m;
+  if (series.empty()) return m;
+
+  // Time to acquire: first time the error enters the band and stays there for kAcquireHoldS.
+  double enter_t = -1.0;
+  for (const TruthSample& s : series) {
+    if (s.error_deg <= kAcquireBandDeg) {
+      if (enter_t < 0.0) enter_t = s.t_s;
+      if (s.t_s - enter_t >= kAcquireHoldS) {
+        m.acquire_s = enter_t - series.front().t_s;
+        break;
+      }
+    } else {
+      enter_t = -1.0;
+    }
+  }
+
+  if (settle_s < 0.0) settle_s = m.acquire_s.value_or(0.0);
+  std::vector<TruthSample> settled;
+  for (const TruthSample& s : series) {
+    if (s.t_s - series.front().t_s >= settle_s) settled.push_back(s);
+  }
+  if (settled.empty()) return m;
+
+  std::vector<double> errors;
+  errors.reserve(settled.size());
+  double sum_sq = 0.0;
+  double max_e = 0.0;
+  std::size_t in_band = 0, in_fov = 0;
+  double loss_start = -1.0, loss_max = 0.0;
+  for (const TruthSample& s : settled) {
+    errors.push_back(s.error_deg);
+    sum_sq += s.error_deg * s.error_deg;
+    max_e = std::max(max_e, s.error_deg);
+    if (s.error_deg <= kAcquireBandDeg) ++in_band;
+    if (s.error_deg <= kFovHalfAngleDeg) {
+      ++in_fov;
+      if (loss_start >= 0.0) loss_max = std::max(loss_max, s.t_s - loss_start);
+      loss_start = -1.0;
+    } else if (loss_start < 0.0) {
+      loss_start = s.t_s;
+    }
+  }
+  if (loss_start >= 0.0) loss_max = std::max(loss_max, settled.back().t_s - loss_start);
+  const double n = static_cast<double>(settled.size());
+  m.accuracy_rms_deg = std::sqrt(sum_sq / n);
+  m.accuracy_p95_deg = percentile(errors, 95.0);
+  m.accuracy_max_deg = max_e;
+  m.within_0p5_frac = static_cast<double>(in_band) / n;
+  m.within_fov_frac = static_cast<double>(in_fov) / n;
+  m.fov_loss_max_s = loss_max;
+  m.stability_rms_deg = stability_rms_deg(settled, camera_period_s, &m.centroids_deg);
+  return m;
+}
+
+}  // namespace pointing::bench

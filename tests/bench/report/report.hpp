@@ -1,0 +1,49 @@
+#pragma once
+// The bench report (issue 6 item 4): one side (ours or the paper baseline) per daemon run, the table
+// and the JSON line. Missing measurements are null, never invented.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "tests/bench/report/metrics.hpp"
+
+namespace pointing::bench {
+
+struct SideReport {
+  std::string algorithms;  // "ours" or "paper"
+  PointingMetrics pointing;
+  std::optional<double> loop_period_p50_us;
+  std::optional<double> loop_period_p99_us;
+  std::optional<double> loop_period_max_us;
+  std::optional<double> latency_p99_us;
+  std::optional<double> cpu_s;
+  std::optional<double> peak_rss_mb;
+  std::optional<long long> faults;
+  std::optional<int> exit_status;  // daemon's exit status (null while running / killed by the bench)
+  std::string note;                // why a side is incomplete (daemon missing, crashed, ...)
+};
+
+struct RunReport {
+  std::string scenario;
+  unsigned long long seed = 0;
+  double duration_s = 0.0;
+  std::vector<SideReport> sides;  // "ours" first, then "paper" when run
+};
+
+// The issue's per-side object: accuracy_rms_deg ... faults (null where not measured).
+nlohmann::json side_json(const SideReport& side);
+// {"scenario","seed","duration_s","ours":{…},"paper":{…}}.
+nlohmann::json run_json(const RunReport& run);
+// Fixed-width table, one row per metric, one column per side.
+std::string run_table(const RunReport& run);
+
+// Loop timing from the daemon's status JSON: loop.period / loop.latency summaries (µs). Reads the keys
+// that exist; leaves the rest null.
+void read_status_timing(const nlohmann::json& status, SideReport& side);
+// Sum of every numeric counter under status["faults"] (recursively); null when absent.
+std::optional<long long> count_faults(const nlohmann::json& status);
+
+}  // namespace pointing::bench

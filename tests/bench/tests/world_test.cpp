@@ -1,0 +1,166 @@
+// BENCH-1 (README.md): world kinematics consistency — frames, gyro vs attitude, string-following
+// accelerometer, field, track, servo wiring, determinism.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <numbers>
+
+#include "daemon/sky/wmm.hpp"
+#include "tests/bench/world/world.hpp"
+#include "tests/fakes/gps/nmea_emitter.hpp"
+
+namespace pointing::bench {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+const sky::WmmModel& wmm() {
+  static const sky::WmmModel model = [] {
+    const char* src = std::getenv("POINTING_SOURCE_DIR");
+    const std::string dir = src ? src : ".";
+    auto m = sky::WmmModel::load(dir + "/daemon/sky/data/WMM2025.COF");
+    if (!m) throw std::runtime_error("cannot load WMM2025.COF: " + m.error());
+    return *m;
+  }();
+  return model;
+}
+
+Scenario scenario(const std::string& name, std::uint64_t seed = 1) {
+  auto s = make_scenario(name, seed, 0.0);
+  EXPECT_TRUE(s.has_value());
+  return *s;
+}
+
+TEST(World, StillBaseSeesGravityAndNoRate) {
+  World w(scenario("ground"), 1, wmm());
+  w.azimuth_servo().set_mode(models::Mx28Mode::torque_off);  // a holding servo hunts within its backlash
+  for (int k = 0; k < 100; ++k) w.step();
+  const SensorInputs& in = w.inputs();
+  EXPECT_NEAR(in.specific_force_elev_mps2.z(), -9.80665, 1e-9);
+  EXPECT_NEAR(in.specific_force_elev_mps2.head<2>().norm(), 0.0, 1e-9);
+  EXPECT_NEAR(in.rate_elev_rps.norm(), 0.0, 1e-12);  // ⚠ Earth rate (15 °/h) not modelled
+  // Undo the stated distortion: the HMC5883L sees the WMM field's magnitude (~41 µT at Hoskote).
+  const MagDistortion d = hmc5883l_distortion();
+  const Eigen::Vector3d b = d.soft_iron.inverse() * (in.field_hmc_ut - d.hard_iron_ut);
+  const sky::MagneticField f = wmm().field(13.11277, 77.8113, 880.0, 2015.46);
+  EXPECT_NEAR(b.norm(), f.f_nt * 1e-3, 0.05);
+  EXPECT_GT(b.norm(), 35.0);
+  EXPECT_LT(b.norm(), 50.0);
+}
+
+// Boresight frame: with the base heading h and both joints at 0 the boresight points along h.
+TEST(World, BoresightFollowsHeadingAndJoints) {
+  const Scenario s = scenario("ground", 3);
+  World w(s, 3, wmm());
+  w.step();
+  EXPECT_NEAR(std::remainder(w.truth().boresight_az_deg - s.initial_heading_deg, 360.0), 0.0, 1e-6);
+  EXPECT_NEAR(w.truth().boresight_el_deg, 0.0, 1e-9);
+  EXPECT_GT(w.truth().target_el_deg, 10.0);  // the scenario's date puts the Sun up
+}
+
+// Drive the servos to the target through the models: the truth error closes to the servos' limits
+// (backlash 20′ at the horn = 0.17° at the gimbal, PWM dead band 0.2°).
+TEST(World, ServosPointTheBoresightAtTheTarget) {
+  const Scenario s = scenario("ground", 5);
+  World w(s, 5, wmm());
+  w.step();
+  const double az_joint_deg = std::remainder(w.truth().target_az_deg - s.initial_heading_deg, 360.0);
+  w.azimuth_servo().set_mode(models::Mx28Mode::position);
+  w.azimuth_servo().set_goal_position(az_joint_deg * kDeg);
+  w.elevation_servo().set_command(w.truth().target_el_deg, true);
+  for (int k = 0; k < 4000; ++k) w.step();
+  EXPECT_LT(w.truth().error_deg, 0.35);
+  EXPECT_NEAR(w.truth().az_joint_deg, az_joint_deg, 0.3);
+}
+
+// The gyro is the elevation frame's rate: R(t)ᵀR(t+dt) = exp([ω]× dt) with ω the mean rate.
+TEST(World, GyroMatchesAttitudeDerivative) {
+  const Scenario s = scenario("turbulent", 7);
+  World w(s, 7, wmm());
+  w.azimuth_servo().set_mode(models::Mx28Mode::velocity);
+  w.azimuth_servo().set_goal_velocity(0.5);
+  w.elevation_servo().set_command(40.0, true);
+  for (int k = 0; k < 3000; ++k) w.step();
+  double sum_err = 0.0, sum_rate = 0.0;
+  for (int k = 0; k < 2000; ++k) {
+    const Eigen::Matrix3d r0 = w.truth().r_elev_to_ned;
+    const Eigen::Vector3d w0 = w.inputs().rate_elev_rps;
+    w.step();
+    const Eigen::Vector3d w1 = w.inputs().rate_elev_rps;
+    const Eigen::AngleAxisd delta(r0.transpose() * w.truth().r_elev_to_ned);
+    const Eigen::Vector3d measured = delta.axis() * delta.angle() / w.dt_s();
+    const Eigen::Vector3d mean = 0.5 * (w0 + w1);
+    sum_err += (measured - mean).squaredNorm();
+    sum_rate += mean.squaredNorm();
+  }
+  // Not exact: the white-noise forcing makes the rate rough within a step; 1 % of the rate RMS.
+  EXPECT_LT(std::sqrt(sum_err / sum_rate), 0.01);
+}
+
+// CONTROL.md §5: on a swinging train the accelerometer follows the string. The roll seen by the
+// accelerometer (base frame) equals the true roll minus the swing part, to well within the swing.
+TEST(World, AccelerometerFollowsTheString) {
+  const Scenario s = scenario("turbulent", 9);
+  World w(s, 9, wmm());
+  double sum_residual = 0.0, sum_swing = 0.0, sum_truth = 0.0;
+  int n = 0;
+  for (int k = 0; k < 60000; ++k) {
+    w.step();
+    if (k % 10 != 0) continue;
+    // Joints at 0: elevation frame = base frame.
+    const Eigen::Vector3d f = w.inputs().specific_force_elev_mps2;
+    const double accel_roll_deg = std::atan2(-f.y(), -f.z()) / kDeg;
+    const double swing = w.base_motion().tilt.swing_angle_deg;
+    const double roll = w.truth().base_roll_deg;
+    sum_residual += std::pow(accel_roll_deg - (roll - swing), 2);
+    sum_swing += swing * swing;
+    sum_truth += std::pow(accel_roll_deg - roll, 2);
+    ++n;
+  }
+  const double residual = std::sqrt(sum_residual / n);
+  const double swing = std::sqrt(sum_swing / n);
+  EXPECT_GT(swing, 0.5);
+  EXPECT_LT(residual, 0.2 * swing);
+  EXPECT_GT(std::sqrt(sum_truth / n), 0.8 * swing);  // accel-only roll is wrong by about the sway
+}
+
+TEST(World, TrackAscendsAndReceiverLosesFixAbove18km) {
+  const Scenario s = scenario("turbulent", 2);
+  World w(s, 2, wmm(), 0.01);
+  for (int k = 0; k < 1000; ++k) w.step();  // 10 s
+  EXPECT_NEAR(w.truth().height_m, s.track.start_height_m + 50.0, 0.5);
+  EXPECT_EQ(w.inputs().gps.utc_unix_ns, s.start_utc_ns + 10'000'000'000LL);
+  const fakes::gps::NmeaEmitter emitter;
+  EXPECT_TRUE(emitter.has_fix(w.inputs().gps));
+  World f(scenario("float", 2), 2, wmm(), 0.01);
+  f.step();
+  EXPECT_FALSE(emitter.has_fix(f.inputs().gps));
+}
+
+TEST(World, DeterministicFromSeed) {
+  World a(scenario("tethered", 4), 4, wmm());
+  World b(scenario("tethered", 4), 4, wmm());
+  for (int k = 0; k < 5000; ++k) {
+    a.step();
+    b.step();
+  }
+  EXPECT_EQ(a.truth().boresight_az_deg, b.truth().boresight_az_deg);
+  EXPECT_EQ(a.inputs().specific_force_elev_mps2, b.inputs().specific_force_elev_mps2);
+  World c(scenario("tethered", 5), 5, wmm());
+  for (int k = 0; k < 5000; ++k) c.step();
+  EXPECT_NE(a.truth().boresight_az_deg, c.truth().boresight_az_deg);
+}
+
+TEST(Scenario, DatesAreTheScenariosAndNamesAreChecked) {
+  EXPECT_EQ(scenario("ground").start_utc_ns, utc_ns(2015, 6, 18, 2, 30, 0));
+  EXPECT_EQ(utc_ns(1970, 1, 1, 0, 0, 0), 0);
+  EXPECT_EQ(utc_ns(2000, 1, 1, 12, 0, 0), 946728000LL * 1'000'000'000LL);
+  EXPECT_DOUBLE_EQ(scenario("ground").camera_period_s, 1.5);
+  EXPECT_DOUBLE_EQ(scenario("float").camera_period_s, 5.0);
+  EXPECT_FALSE(make_scenario("nope", 1, 0.0).has_value());
+  EXPECT_DOUBLE_EQ(make_scenario("float", 1, 42.0)->duration_s, 42.0);
+}
+
+}  // namespace
+}  // namespace pointing::bench

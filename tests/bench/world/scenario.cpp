@@ -1,0 +1,123 @@
+#include "tests/bench/world/scenario.hpp"
+
+#include <random>
+
+namespace pointing::bench {
+namespace {
+
+// Hoskote, the paper's ground-test and tethered-launch site (paper §2.3 and Table "ACS programmed
+// parameters": 13.11277° N, 77.8113° E). ⚠ Height 880 m above the ellipsoid is our assumption
+// (Hoskote lies on the Deccan plateau at ~880 m MSL; the geoid separation there is ~−90 m, ignored).
+constexpr double kHoskoteLatDeg = 13.11277;
+constexpr double kHoskoteLonDeg = 77.8113;
+constexpr double kHoskoteHeightM = 880.0;
+
+FlightTrack fixed_site() {
+  FlightTrack t;
+  t.launch_lat_deg = kHoskoteLatDeg;
+  t.launch_lon_deg = kHoskoteLonDeg;
+  t.start_height_m = kHoskoteHeightM;
+  return t;
+}
+
+Scenario ground(const std::string& name, sky::Body body_or_star, bool star, std::int64_t start) {
+  Scenario s;
+  s.name = name;
+  s.duration_s = 900.0;  // paper §"Ground test": each object tracked for at least 15 minutes
+  s.start_utc_ns = start;
+  s.track = fixed_site();
+  s.disturbance = disturbance::still_spec();
+  s.camera_period_s = 1.5;  // paper: centroid of each 1.5 s frame
+  if (star) {
+    // Sirius, ICRS J2000 (Hipparcos, van Leeuwen 2007): RA 101.28715533°, Dec −16.71611586°,
+    // pm −546.01, −1223.07 mas/yr, parallax 379.21 mas, rv −5.50 km/s.
+    s.target = sky::TargetSpec::icrs(101.28715533, -16.71611586);
+    s.target.pm_ra_cosdec_mas_yr = -546.01;
+    s.target.pm_dec_mas_yr = -1223.07;
+    s.target.parallax_mas = 379.21;
+    s.target.rv_kms = -5.50;
+    s.target_name = "sirius";
+  } else {
+    s.target = sky::TargetSpec::of_body(body_or_star);
+    s.target_name = sky::to_string(body_or_star);
+  }
+  return s;
+}
+
+}  // namespace
+
+std::int64_t utc_ns(int year, int month, int day, int hour, int minute, double second) {
+  const int y = year - (month <= 2 ? 1 : 0);
+  const int era = (y >= 0 ? y : y - 399) / 400;
+  const int yoe = y - era * 400;
+  const int mp = (month + 9) % 12;
+  const int doy = (153 * mp + 2) / 5 + day - 1;
+  const int doe = yoe * 365 + yoe / 4 - yoe / 100 + doy;
+  const std::int64_t days = static_cast<std::int64_t>(era) * 146097 + doe - 719468;
+  return (days * 86400 + hour * 3600 + minute * 60) * 1'000'000'000LL +
+         static_cast<std::int64_t>(second * 1e9);
+}
+
+std::vector<std::string> scenario_names() {
+  return {"ground", "ground-moon", "ground-sirius", "ground-jupiter",
+          "float",  "turbulent",   "tethered",      "acquire"};
+}
+
+Result<Scenario, std::string> make_scenario(const std::string& name, std::uint64_t seed, double duration_s) {
+  Scenario s;
+  // Dates are the scenario's. The paper's tethered/ground Sun run: 18 June 2015, 08:00 IST = 02:30 UTC
+  // (Table "ACS programmed parameters"); night targets on dates when they stand high over Hoskote.
+  if (name == "ground") {
+    s = ground(name, sky::Body::sun, false, utc_ns(2015, 6, 18, 2, 30, 0));
+  } else if (name == "ground-moon") {
+    s = ground(name, sky::Body::moon, false, utc_ns(2026, 1, 3, 18, 30, 0));  // full Moon 3 Jan 2026
+  } else if (name == "ground-sirius") {
+    s = ground(name, sky::Body::sun, true, utc_ns(2026, 1, 15, 17, 30, 0));  // Sirius high after dusk
+  } else if (name == "ground-jupiter") {
+    s = ground(name, sky::Body::jupiter, false, utc_ns(2026, 1, 15, 18, 30, 0));  // opposition 10 Jan 2026
+  } else if (name == "float" || name == "turbulent" || name == "tethered" || name == "acquire") {
+    s.name = name;
+    s.start_utc_ns = utc_ns(2015, 6, 18, 3, 30, 0);  // the paper's launch day, Sun at ~45° elevation
+    s.target = sky::TargetSpec::of_body(sky::Body::sun);
+    s.target_name = "sun";
+    s.camera_period_s = 5.0;  // paper §"Tethered flights": an image every 5 s
+    s.track = fixed_site();
+    if (name == "float") {
+      // Float at ~30 km (issue 6: ascent to ~30 km), drifting with the stratospheric wind
+      // (⚠ 5 m/s east assumed). Above 18 km the simulated receiver has no fix (SiRF StarIII limit).
+      s.duration_s = 300.0;
+      s.track.start_height_m = 30'000.0;
+      s.track.ceiling_m = 30'000.0;
+      s.track.drift_east_mps = 5.0;
+      s.disturbance = disturbance::float_spec();
+    } else if (name == "turbulent" || name == "acquire") {
+      // Turbulent ascent at ~5 m/s (issue 6), started at 5 km so a short run keeps a GPS fix;
+      // ⚠ 10 m/s tropospheric drift to the east assumed.
+      s.duration_s = name == "acquire" ? 120.0 : 300.0;
+      s.track.start_height_m = 5'000.0;
+      s.track.ascent_mps = 5.0;
+      s.track.ceiling_m = 30'000.0;
+      s.track.drift_east_mps = 10.0;
+      s.disturbance = name == "acquire" ? disturbance::float_spec() : disturbance::turbulent_spec();
+    } else {
+      // Tethered (paper Appendix C): ~200 m tether, 7 m to the payload; gusts; ground hits.
+      s.duration_s = 600.0;
+      s.track.start_height_m = kHoskoteHeightM + 150.0;
+      s.disturbance = disturbance::tethered_spec();
+      // ⚠ Ground hits: our model of the tethered payload striking the ground in lulls — a 60 °/s
+      // half-sine on elevation and tilt for 0.3 s, Poisson at 1 per 300 s. Not from the paper.
+      s.ground_hits = GroundHits{true, 1.0 / 300.0, 60.0, 0.3};
+    }
+  } else {
+    return Unexpected{"unknown scenario \"" + name +
+                      "\" (ground, ground-moon, ground-sirius, ground-jupiter, "
+                      "float, turbulent, tethered, acquire)"};
+  }
+  // Initial heading: unknown to the daemon. Seeded so runs repeat; acquire spreads it over 360°.
+  std::mt19937_64 rng(disturbance::mix_seed(seed, 100));
+  s.initial_heading_deg = std::uniform_real_distribution<double>(0.0, 360.0)(rng);
+  if (duration_s > 0.0) s.duration_s = duration_s;
+  return s;
+}
+
+}  // namespace pointing::bench

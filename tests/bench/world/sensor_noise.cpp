@@ -1,0 +1,47 @@
+#include "tests/bench/world/sensor_noise.hpp"
+
+#include <cmath>
+#include <numbers>
+
+namespace pointing::bench {
+namespace {
+constexpr double kDegToRad = std::numbers::pi / 180.0;
+}
+
+sensors::ImuModelConfig bench_imu_config(std::uint64_t seed) {
+  sensors::ImuModelConfig c;  // densities and DLPF: tests/models/sensors defaults (CONTROL.md §5)
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> zro(-1.0, 1.0);
+  c.gyro_bias_dps = Eigen::Vector3d(zro(rng), zro(rng), zro(rng));
+  return c;
+}
+
+ImuNoise::ImuNoise(const sensors::ImuModelConfig& config, std::uint64_t seed)
+    : config_(config),
+      rng_(seed),
+      gyro_sigma_rps_(sensors::gyro_sigma_dps(config) * kDegToRad),
+      accel_sigma_mps2_(sensors::accel_sigma_g(config) * sensors::kStandardGravityMps2),
+      bias_rps_(config.gyro_bias_dps * kDegToRad) {}
+
+void ImuNoise::apply(std::int64_t t_ns, Vec3d& accel_mps2, Vec3d& gyro_rps) {
+  std::lock_guard lock(m_);
+  if (last_ns_ >= 0 && t_ns > last_ns_) {
+    const double dt = static_cast<double>(t_ns - last_ns_) * 1e-9;
+    const double walk = config_.gyro_bias_walk_dps_rts * kDegToRad * std::sqrt(dt);
+    for (int i = 0; i < 3; ++i) bias_rps_(i) += walk * normal_(rng_);
+  }
+  last_ns_ = t_ns;
+  for (int i = 0; i < 3; ++i) {
+    accel_mps2[static_cast<std::size_t>(i)] += accel_sigma_mps2_ * normal_(rng_);
+    gyro_rps[static_cast<std::size_t>(i)] += bias_rps_(i) + gyro_sigma_rps_ * normal_(rng_);
+  }
+}
+
+MagNoise::MagNoise(double sigma_ut, std::uint64_t seed) : sigma_ut_(sigma_ut), rng_(seed) {}
+
+void MagNoise::apply(Vec3d& field_ut) {
+  std::lock_guard lock(m_);
+  for (double& v : field_ut) v += sigma_ut_ * normal_(rng_);
+}
+
+}  // namespace pointing::bench

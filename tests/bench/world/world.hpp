@@ -1,0 +1,116 @@
+#pragma once
+// The bench's simulated payload (issue 6 item 1), stepped at a fixed dt (≥ 1 kHz): base attitude from
+// the CONTROL.md §4 disturbance, gimbal joints through the servo models, the specific force, rate and
+// magnetic field each sensor sees, the GPS track, and the truth — where the boresight points and
+// where the target is. Deterministic from (scenario, seed). Frames: daemon/common/README.md.
+
+#include <cstdint>
+#include <random>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "daemon/sky/sky_types.hpp"
+#include "daemon/sky/wmm.hpp"
+#include "tests/bench/world/scenario.hpp"
+#include "tests/fakes/gps/nmea_emitter.hpp"
+#include "tests/models/disturbance/disturbance.hpp"
+#include "tests/models/servo/mx28_model.hpp"
+#include "tests/models/servo/pwm_servo_model.hpp"
+
+namespace pointing::bench {
+
+// Magnetic distortion of one magnetometer: measured = soft_iron · true + hard_iron (µT, frame axes).
+struct MagDistortion {
+  Eigen::Vector3d hard_iron_ut = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d soft_iron = Eigen::Matrix3d::Identity();
+};
+
+// ⚠ Our stated constants (no datasheet gives them): a few µT of hard iron and a few % of soft iron,
+// the size a steel-geared servo and its current leads produce a few cm away. The HMC5883L rides on the
+// azimuth frame beside the MX-28; the AK8975 on the elevation frame beside the PWM servo.
+MagDistortion hmc5883l_distortion();
+MagDistortion ak8975_distortion();
+
+struct Truth {
+  double t_s = 0.0;
+  std::int64_t utc_ns = 0;
+  double lat_deg = 0.0;
+  double lon_deg = 0.0;
+  double height_m = 0.0;
+  double base_heading_deg = 0.0;  // Z-Y-X Euler angles of the base (FRD) in NED
+  double base_pitch_deg = 0.0;
+  double base_roll_deg = 0.0;
+  double az_joint_deg = 0.0;
+  double el_joint_deg = 0.0;
+  double boresight_az_deg = 0.0;  // NED azimuth/elevation of the elevation frame's +x
+  double boresight_el_deg = 0.0;
+  double target_az_deg = 0.0;  // observed place from daemon/sky
+  double target_el_deg = 0.0;
+  double error_deg = 0.0;  // great circle between the two
+  Eigen::Vector3d boresight_ned = Eigen::Vector3d::UnitX();
+  Eigen::Vector3d target_ned = Eigen::Vector3d::UnitX();
+  Eigen::Matrix3d r_elev_to_ned = Eigen::Matrix3d::Identity();
+};
+
+// What each chip's physical input is right now (before the chip's own noise and quantisation).
+struct SensorInputs {
+  Eigen::Vector3d specific_force_elev_mps2 = Eigen::Vector3d::Zero();  // MPU-9150, elevation frame
+  Eigen::Vector3d rate_elev_rps = Eigen::Vector3d::Zero();             // MPU-9150, elevation frame
+  Eigen::Vector3d field_hmc_ut = Eigen::Vector3d::Zero();              // HMC5883L, azimuth frame
+  Eigen::Vector3d field_ak_ut = Eigen::Vector3d::Zero();               // AK8975, elevation frame
+  double temp_c = 25.0;
+  fakes::gps::FakeGpsState gps;
+};
+
+class World {
+ public:
+  // `wmm` must outlive the world.
+  World(const Scenario& scenario, std::uint64_t seed, const sky::WmmModel& wmm, double dt_s = 1e-3);
+
+  // Gimbal actuators (the host translates the fakes' commanded registers into these).
+  models::Mx28Model& azimuth_servo() { return mx28_; }
+  models::PwmServoModel& elevation_servo() { return pwm_; }
+
+  void step();
+  const Truth& truth() const { return truth_; }
+  const SensorInputs& inputs() const { return inputs_; }
+  const Scenario& scenario() const { return scenario_; }
+  double dt_s() const { return dt_s_; }
+  int ground_hits() const { return ground_hits_started_; }
+  const disturbance::Sample& base_motion() const { return disturbance_.current(); }
+
+  // Pendulum length of the 0.2 Hz swing mode, L = g/(2π f0)² (CONTROL.md §4: 5–8 m flight train).
+  static double swing_length_m();
+
+ private:
+  struct Pulse {
+    double start_s;
+    double el_sign;
+    double tilt_sign;
+  };
+  void update_position();
+  void update_target();
+  void update_field();
+  void update_kinematics();
+
+  Scenario scenario_;
+  const sky::WmmModel& wmm_;
+  double dt_s_;
+  disturbance::Generator disturbance_;
+  models::Mx28Model mx28_;
+  models::PwmServoModel pwm_;
+  std::mt19937_64 hit_rng_;
+  double next_hit_s_ = 1e300;
+  std::vector<Pulse> hits_;
+  int ground_hits_started_ = 0;
+  Eigen::Vector3d field_ned_ut_ = Eigen::Vector3d::Zero();
+  double last_field_s_ = -1e9;
+  double last_target_s_ = -1e9;
+  double target_az0_deg_ = 0.0, target_el0_deg_ = 0.0, target_az_rate_dps_ = 0.0, target_el_rate_dps_ = 0.0;
+  double target_t0_s_ = 0.0;
+  Truth truth_;
+  SensorInputs inputs_;
+};
+
+}  // namespace pointing::bench

@@ -1,0 +1,185 @@
+#include "daemon/control/pointing_controller.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace pointing::control {
+
+PointingController::PointingController(const PointingControllerConfig& config)
+    : cfg_(config),
+      modes_(config.mode),
+      az_(config.az),
+      el_(config.el),
+      el_predictor_(config.el_predictor),
+      paper_az_(config.paper_az),
+      paper_el_(config.paper_el) {
+  reset(cfg_.stow_el_rad);
+}
+
+void PointingController::reset(double el_joint_rad) {
+  el_cmd_rad_ = std::clamp(el_joint_rad, cfg_.el_limits.min_rad, cfg_.el_limits.max_rad);
+  el_predictor_.reset(el_cmd_rad_);
+  el_est_prev_rad_ = el_cmd_rad_;
+  el_.reset(el_cmd_rad_);
+  modes_ = ModeMachine(cfg_.mode);
+  previous_mode_ = Mode::init;
+  last_t_mono_ns_ = -1;
+}
+
+ControlOutputs PointingController::step(const ControlInputs& in) {
+  const double nominal_dt = 1.0 / cfg_.loop_rate_hz;
+  double dt_s = nominal_dt;
+  if (last_t_mono_ns_ >= 0) {
+    // Use the measured period, but never let a stall or a clock glitch produce a wild gain.
+    dt_s = std::clamp(static_cast<double>(in.t_mono_ns - last_t_mono_ns_) * 1e-9, 0.1 * nominal_dt,
+                      10.0 * nominal_dt);
+  }
+  last_t_mono_ns_ = in.t_mono_ns;
+
+  // Where the elevation servo is now, given what we sent it (it reports nothing back).
+  const double el_est = el_predictor_.step(el_cmd_rad_, dt_s);
+  const double el_rate_est = (el_est - el_est_prev_rad_) / dt_s;
+  el_est_prev_rad_ = el_est;
+
+  const JointAngles joints{in.az_servo.joint_rad, el_est};
+  const Eigen::Matrix3d r_elev = in.attitude.q_elev_to_ned.normalized().toRotationMatrix();
+  const Eigen::Matrix3d r_base = base_from_elevation(r_elev, joints);
+  const Eigen::Vector3d boresight = r_elev.col(0);
+
+  ControlOutputs out;
+  out.el_joint_est_rad = el_est;
+  const bool can_point = in.attitude.valid && in.target.valid;
+  if (can_point) {
+    out.pointing_error_rad = angle_between(boresight, direction_ned(in.target.azel));
+  }
+
+  ModeInputs mi;
+  mi.t_mono_ns = in.t_mono_ns;
+  mi.attitude_valid = in.attitude.valid;
+  mi.sensor_fault = in.command.sensor_fault || !in.az_servo_ok;
+  mi.unrecoverable_fault = in.command.unrecoverable_fault;
+  mi.clear_fault = in.command.clear_fault;
+  mi.calibration_request = in.command.calibrate;
+  mi.calibration_done = in.command.calibration_done;
+  mi.target_set = in.target.valid;
+  mi.stow_requested = in.command.stow;
+  mi.shutdown = in.command.shutdown;
+  mi.pointing_error_rad = out.pointing_error_rad;
+  const Mode mode = modes_.step(mi);
+  out.mode = mode;
+
+  const bool pointing = mode == Mode::acquiring || mode == Mode::tracking;
+  const bool was_pointing = previous_mode_ == Mode::acquiring || previous_mode_ == Mode::tracking;
+  if (pointing && !was_pointing) {
+    // Bumpless entry: the controllers continue from where the joints are.
+    az_.reset(in.az_servo.joint_rad);
+    el_.reset(el_cmd_rad_);
+    const AzEl seen = azel_of(boresight);
+    paper_az_meas_rad_ = nearest_turn(seen.az_rad, in.az_servo.joint_rad);
+    paper_az_.reset(paper_az_meas_rad_, in.az_servo.joint_rad);
+    paper_el_.reset(seen.el_rad, el_cmd_rad_);
+  }
+  if (mode == Mode::hold && previous_mode_ != Mode::hold) {
+    az_hold_rad_ = in.az_servo.joint_rad;
+  }
+  if (mode == Mode::stow && previous_mode_ != Mode::stow) {
+    stow_az_cmd_rad_ = in.az_servo.joint_rad;
+  }
+  previous_mode_ = mode;
+
+  out.az.t_mono_ns = in.t_mono_ns;
+  out.el.t_mono_ns = in.t_mono_ns;
+  out.el.enable = true;
+  switch (mode) {
+    case Mode::acquiring:
+    case Mode::tracking:
+      if (cfg_.baseline == Baseline::paper) {
+        command_paper(in, boresight, dt_s, out);
+      } else {
+        command_tracking(in, r_base, el_rate_est, dt_s, out);
+      }
+      break;
+    case Mode::calibrating:
+      out.az.mode = AzCommandMode::velocity;
+      out.az.joint_rate_rps =
+          modes_.calibration() == CalibrationKind::mag_spin ? cfg_.calibration_rate_rps : 0.0;
+      out.az.joint_rad = in.az_servo.joint_rad;
+      break;
+    case Mode::stow: {
+      const double goal = nearest_turn(cfg_.stow_az_rad, stow_az_cmd_rad_);
+      const double max_step = cfg_.stow_rate_rps * dt_s;
+      stow_az_cmd_rad_ += std::clamp(goal - stow_az_cmd_rad_, -max_step, max_step);
+      out.az.mode = AzCommandMode::position;
+      out.az.joint_rad = stow_az_cmd_rad_;
+      el_cmd_rad_ += std::clamp(cfg_.stow_el_rad - el_cmd_rad_, -max_step, max_step);
+      break;
+    }
+    case Mode::fault:
+      out.az.mode = AzCommandMode::torque_off;
+      out.el.enable = false;
+      break;
+    case Mode::hold:
+      out.az.mode = AzCommandMode::position;
+      out.az.joint_rad = az_hold_rad_;
+      break;
+    case Mode::init:
+      out.az.mode = AzCommandMode::velocity;
+      out.az.joint_rate_rps = 0.0;
+      out.az.joint_rad = in.az_servo.joint_rad;
+      break;
+  }
+  out.el.joint_deg = el_cmd_rad_ * 180.0 / 3.14159265358979323846;
+  return out;
+}
+
+void PointingController::command_tracking(const ControlInputs& in, const Eigen::Matrix3d& r_base,
+                                          double el_rate_rps, double dt_s, ControlOutputs& out) {
+  const double el_est = el_predictor_.joint_rad();
+  const InverseResult inv =
+      inverse(direction_ned(in.target.azel), r_base, in.az_servo.joint_rad, cfg_.el_limits);
+  out.reach = inv.reach;
+  out.joint_ref = inv.joints;
+
+  // Base rate in base axes from the gyro on the elevation frame, removing the joints' own motion:
+  // ω_elev = (Rz·Ry)ᵀ ω_base + Ryᵀ ẑ·az_rate + ŷ·el_rate  ⇒  ω_base = Rz·Ry(ω_elev − ŷ·el_rate) − ẑ·az_rate.
+  const Eigen::Vector3d omega_base =
+      rot_z(in.az_servo.joint_rad) * rot_y(el_est) *
+          (in.attitude.gyro_elev_rps - Eigen::Vector3d::UnitY() * el_rate_rps) -
+      Eigen::Vector3d::UnitZ() * in.az_servo.joint_rate_rps;
+  const JointRates rates =
+      inverse_rates(in.target.azel, in.target.sky_rates_rps, r_base, omega_base, cfg_.el_limits);
+
+  const AzAxisOutput az =
+      az_.step({inv.joints.az_rad, rates.az_rps, in.az_servo.joint_rad, in.az_servo.joint_rate_rps}, dt_s);
+  switch (az.drive) {
+    case AzDrive::velocity:
+      out.az.mode = AzCommandMode::velocity;
+      break;
+    case AzDrive::position:
+    case AzDrive::pwm:
+      out.az.mode = AzCommandMode::position;
+      break;
+  }
+  out.az.joint_rate_rps = az.joint_rate_rps;
+  out.az.joint_rad = az.joint_rad;
+  out.az_pwm_duty = az.pwm_duty;
+
+  const double boresight_el =
+      azel_of(in.attitude.q_elev_to_ned.normalized().toRotationMatrix().col(0)).el_rad;
+  el_cmd_rad_ = el_.step(inv.joints.el_rad, rates.el_rps, in.target.azel.el_rad - boresight_el, dt_s);
+}
+
+void PointingController::command_paper(const ControlInputs& in, const Eigen::Vector3d& boresight, double dt_s,
+                                       ControlOutputs& out) {
+  // The paper: az from the magnetometer, el from the accelerometer, each its own PID on the error of
+  // the measured angle, the output a servo goal angle; base tilt ignored (no kinematics).
+  const AzEl seen = azel_of(boresight);
+  paper_az_meas_rad_ = nearest_turn(seen.az_rad, paper_az_meas_rad_);
+  const double az_setpoint = nearest_turn(in.target.azel.az_rad, paper_az_meas_rad_);
+  out.az.mode = AzCommandMode::position;
+  out.az.joint_rad = paper_az_.step(az_setpoint, paper_az_meas_rad_, dt_s);
+  el_cmd_rad_ = paper_el_.step(in.target.azel.el_rad, seen.el_rad, dt_s);
+  out.joint_ref = {out.az.joint_rad, el_cmd_rad_};
+}
+
+}  // namespace pointing::control

@@ -1,0 +1,113 @@
+#pragma once
+// The top of daemon/control: one call per RT-loop tick combines the mode machine, the kinematics
+// (base attitude from the elevation-frame estimate, inverse kinematics with tilt correction, joint
+// rate feed-forward of the target's sky motion and the base rotation measured by the gyro) and the
+// per-axis controllers, and returns the commands the servo drivers take. Pure and allocation-free.
+// The paper's algorithm (PID on the az/el error, no tilt correction, no feed-forward) is selectable
+// as a baseline so every claim can be a side-by-side ratio.
+#include <cstdint>
+
+#include <Eigen/Geometry>
+
+#include "daemon/control/axis_controller.hpp"
+#include "daemon/control/kinematics.hpp"
+#include "daemon/control/mode.hpp"
+#include "daemon/control/paper_pid.hpp"
+#include "drivers/common/samples.hpp"
+
+namespace pointing::control {
+
+enum class Baseline : std::uint8_t { ours = 0, paper = 1 };
+
+struct PointingControllerConfig {
+  Baseline baseline = Baseline::ours;
+  double loop_rate_hz = 200.0;  // CONTROL.md §0.4: ≥ 200 Hz for ωc ≈ 50 rad/s on the MX-28
+  ElevationLimits el_limits{};
+  AzAxisConfig az{};
+  ElAxisConfig el{};
+  ElServoPredictorConfig el_predictor{};
+  ModeConfig mode{};
+  // Baseline "paper": goal angles from the PID, clamped to the travel (el) / ±one turn of slack (az).
+  PaperPidConfig paper_az{};
+  PaperPidConfig paper_el{
+      .kp = 2.0, .ki = 1.0, .kd = 2.0, .out_min = 0.0, .out_max = 85.0 * 3.14159265358979323846 / 180.0};
+  double calibration_rate_rps = 20.0 * 3.14159265358979323846 / 180.0;  // azimuth spin for mag data
+  double stow_az_rad = 0.0;
+  double stow_el_rad = 0.0;
+  double stow_rate_rps = 0.5;  // slew of the stow move
+};
+
+struct AttitudeInput {
+  bool valid = false;
+  Eigen::Quaterniond q_elev_to_ned = Eigen::Quaterniond::Identity();  // from daemon/estimate
+  Eigen::Vector3d gyro_elev_rps = Eigen::Vector3d::Zero();            // bias-corrected rate, elevation axes
+};
+
+struct TargetInput {
+  bool valid = false;
+  AzEl azel{};                 // observed (refracted) local az/el from daemon/sky
+  JointRates sky_rates_rps{};  // d(az)/dt, d(el)/dt of the target
+};
+
+struct CommandInput {
+  bool stow = false;
+  bool shutdown = false;
+  CalibrationKind calibrate = CalibrationKind::none;
+  bool calibration_done = false;
+  bool sensor_fault = false;
+  bool unrecoverable_fault = false;
+  bool clear_fault = false;
+};
+
+struct ControlInputs {
+  std::int64_t t_mono_ns = 0;
+  AttitudeInput attitude{};
+  AzServoState az_servo{};  // encoder joint angle (continuous) and rate
+  bool az_servo_ok = true;
+  TargetInput target{};
+  CommandInput command{};
+};
+
+struct ControlOutputs {
+  AzServoCommand az{};
+  ElServoCommand el{};
+  double az_pwm_duty = 0.0;  // only for AzDrive::pwm (needs an AzCommandMode the driver lacks today)
+  Mode mode = Mode::init;
+  Reach reach = Reach::ok;
+  JointAngles joint_ref{};
+  double el_joint_est_rad = 0.0;    // predicted elevation joint (no feedback from the PWM servo)
+  double pointing_error_rad = 0.0;  // angle between the estimated boresight and the target
+};
+
+class PointingController {
+ public:
+  explicit PointingController(const PointingControllerConfig& config = {});
+  // Start from a known elevation joint (the stow angle at power-up).
+  void reset(double el_joint_rad);
+  ControlOutputs step(const ControlInputs& in);
+  const PointingControllerConfig& config() const { return cfg_; }
+  Mode mode() const { return modes_.mode(); }
+
+ private:
+  void command_tracking(const ControlInputs& in, const Eigen::Matrix3d& r_base, double el_rate_rps,
+                        double dt_s, ControlOutputs& out);
+  void command_paper(const ControlInputs& in, const Eigen::Vector3d& boresight, double dt_s,
+                     ControlOutputs& out);
+
+  PointingControllerConfig cfg_;
+  ModeMachine modes_;
+  AzAxisController az_;
+  ElAxisController el_;
+  ElServoPredictor el_predictor_;
+  PaperPid paper_az_;
+  PaperPid paper_el_;
+  Mode previous_mode_ = Mode::init;
+  double el_cmd_rad_ = 0.0;
+  double az_hold_rad_ = 0.0;
+  double stow_az_cmd_rad_ = 0.0;
+  double el_est_prev_rad_ = 0.0;
+  double paper_az_meas_rad_ = 0.0;  // boresight azimuth, unwrapped, for the paper baseline
+  std::int64_t last_t_mono_ns_ = -1;
+};
+
+}  // namespace pointing::control

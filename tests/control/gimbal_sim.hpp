@@ -1,0 +1,96 @@
+#pragma once
+// A small closed-loop harness for controller tests: the MX-28 and PWM servo models on a base whose
+// attitude is a known function of time; the "estimate" is the truth, so the tests isolate control.
+#include <cmath>
+#include <functional>
+
+#include "daemon/control/kinematics.hpp"
+#include "daemon/control/pointing_controller.hpp"
+#include "tests/models/servo/mx28_model.hpp"
+#include "tests/models/servo/pwm_servo_model.hpp"
+
+namespace pointing::control::testing {
+
+struct BaseMotion {
+  std::function<Eigen::Matrix3d(double)> attitude;  // R_base_to_ned(t)
+};
+
+class GimbalSim {
+ public:
+  GimbalSim(const PointingControllerConfig& cfg, BaseMotion base, double el0_rad = 0.0)
+      : controller_(cfg), base_(std::move(base)) {
+    controller_.reset(el0_rad);
+    el_.reset(el0_rad * 180.0 / 3.14159265358979323846);
+    az_.set_mode(models::Mx28Mode::velocity);
+  }
+
+  // Runs one 1/rate tick: sense → controller → command (applied after one tick) → physics.
+  ControlOutputs tick(const TargetInput& target, const CommandInput& command = {}) {
+    const double dt = 1.0 / controller_.config().loop_rate_hz;
+    const Eigen::Matrix3d r_base = base_.attitude(t_s_);
+    const JointAngles joints{az_.joint_rad(), el_.joint_deg() * 3.14159265358979323846 / 180.0};
+    const Eigen::Matrix3d r_elev = elevation_to_ned(r_base, joints);
+    // Gyro on the elevation frame: from the finite-difference base rate plus the joints' own rates.
+    const double h = 1e-5;
+    const Eigen::Matrix3d dr = r_base.transpose() * base_.attitude(t_s_ + h);
+    const Eigen::AngleAxisd aa(dr);
+    const Eigen::Vector3d omega_base = aa.axis() * aa.angle() / h;
+    const Eigen::Matrix3d r_joint = rot_z(joints.az_rad) * rot_y(joints.el_rad);
+    const Eigen::Vector3d gyro =
+        r_joint.transpose() * omega_base +
+        rot_y(joints.el_rad).transpose() * Eigen::Vector3d::UnitZ() * az_.joint_rate_rps() +
+        Eigen::Vector3d::UnitY() * el_.joint_rate_dps() * 3.14159265358979323846 / 180.0;
+
+    ControlInputs in;
+    in.t_mono_ns = static_cast<std::int64_t>(std::llround(t_s_ * 1e9));
+    in.attitude.valid = attitude_valid;
+    in.attitude.q_elev_to_ned = Eigen::Quaterniond(r_elev);
+    in.attitude.gyro_elev_rps = gyro;
+    in.az_servo.joint_rad = az_.present_joint_rad();
+    in.az_servo.joint_rate_rps = az_.present_joint_rate_rps();
+    in.target = target;
+    in.command = command;
+    const ControlOutputs out = controller_.step(in);
+    true_error_rad = angle_between(r_elev.col(0), direction_ned(target.azel));
+
+    apply(pending_);
+    az_.advance(dt);
+    el_.advance(dt);
+    pending_ = out;
+    t_s_ += dt;
+    return out;
+  }
+
+  double t_s() const { return t_s_; }
+  const models::Mx28Model& az() const { return az_; }
+  const models::PwmServoModel& el() const { return el_; }
+  bool attitude_valid = true;
+  double true_error_rad = 0.0;  // boresight vs target at the last tick, truth
+
+ private:
+  void apply(const ControlOutputs& out) {
+    switch (out.az.mode) {
+      case AzCommandMode::velocity:
+        az_.set_mode(models::Mx28Mode::velocity);
+        az_.set_goal_velocity(out.az.joint_rate_rps);
+        break;
+      case AzCommandMode::position:
+        az_.set_mode(models::Mx28Mode::position);
+        az_.set_goal_position(out.az.joint_rad);
+        break;
+      case AzCommandMode::torque_off:
+        az_.set_mode(models::Mx28Mode::torque_off);
+        break;
+    }
+    el_.set_command(out.el.joint_deg, out.el.enable);
+  }
+
+  PointingController controller_;
+  BaseMotion base_;
+  models::Mx28Model az_;
+  models::PwmServoModel el_;
+  ControlOutputs pending_{};
+  double t_s_ = 0.0;
+};
+
+}  // namespace pointing::control::testing

@@ -1,0 +1,132 @@
+// CTL-10..CTL-13: the top-level controller closed around the servo models (tests/models/servo).
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "tests/control/gimbal_sim.hpp"
+
+namespace pointing::control {
+namespace {
+
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+using testing::BaseMotion;
+using testing::GimbalSim;
+
+TargetInput fixed_target(double az_rad, double el_rad) {
+  TargetInput t;
+  t.valid = true;
+  t.azel = {az_rad, el_rad};
+  return t;
+}
+
+// Residual RMS pointing error (truth) over the last `measure_s` of `duration_s`.
+double run_rms(GimbalSim& sim, const TargetInput& target, double duration_s, double measure_s) {
+  double sum = 0.0;
+  int n = 0;
+  while (sim.t_s() < duration_s) {
+    sim.tick(target);
+    if (sim.t_s() > duration_s - measure_s) {
+      sum += sim.true_error_rad * sim.true_error_rad;
+      ++n;
+    }
+  }
+  return std::sqrt(sum / n);
+}
+
+// CTL-10: a tilted, static base: ours acquires and tracks with the error set by backlash, encoder
+// step and the PWM servo's dead band only (≤ 0.25°), reaching the tracking mode.
+TEST(PointingController, AcquiresTargetOnTiltedBase) {
+  const Eigen::Matrix3d tilt = rot_z(0.4) * rot_y(8.0 * kDeg) *
+                               Eigen::AngleAxisd(-6.0 * kDeg, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  GimbalSim sim({}, BaseMotion{[tilt](double) { return tilt; }}, 0.0);
+  const TargetInput target = fixed_target(2.0, 35.0 * kDeg);
+  ControlOutputs out;
+  while (sim.t_s() < 6.0) out = sim.tick(target);
+  EXPECT_EQ(out.mode, Mode::tracking);
+  EXPECT_LT(sim.true_error_rad, 0.25 * kDeg);
+  EXPECT_EQ(out.reach, Reach::ok);
+}
+
+// CTL-11: stabilisation: base yawing at 10 °/s and pitching ±2° at 0.2 Hz (pendulum, CONTROL.md §4).
+// Ours (kinematics + gyro feed-forward) beats the paper's baseline by at least 3× in RMS error.
+TEST(PointingController, StabilisesAgainstBaseMotionBetterThanPaper) {
+  auto base = BaseMotion{[](double t) {
+    return Eigen::Matrix3d(rot_z(10.0 * kDeg * t) *
+                           rot_y(2.0 * kDeg * std::sin(2.0 * 3.14159265358979323846 * 0.2 * t)));
+  }};
+  const TargetInput target = fixed_target(1.0, 40.0 * kDeg);
+  PointingControllerConfig ours_cfg;
+  GimbalSim ours(ours_cfg, base, 40.0 * kDeg);
+  PointingControllerConfig paper_cfg;
+  paper_cfg.baseline = Baseline::paper;
+  GimbalSim paper(paper_cfg, base, 40.0 * kDeg);
+  const double ours_rms = run_rms(ours, target, 15.0, 10.0);
+  const double paper_rms = run_rms(paper, target, 15.0, 10.0);
+  RecordProperty("ours_rms_deg", std::to_string(ours_rms / kDeg));
+  RecordProperty("paper_rms_deg", std::to_string(paper_rms / kDeg));
+  EXPECT_LT(ours_rms, 0.3 * kDeg);
+  EXPECT_LT(ours_rms * 3.0, paper_rms) << "ours " << ours_rms / kDeg << "° paper " << paper_rms / kDeg << "°";
+}
+
+// CTL-12: tracking a moving target (sky rate feed-forward): 0.5 °/s in az, 0.1 °/s in el.
+TEST(PointingController, TracksMovingTarget) {
+  GimbalSim sim({}, BaseMotion{[](double) { return Eigen::Matrix3d::Identity(); }}, 20.0 * kDeg);
+  TargetInput target = fixed_target(0.5, 20.0 * kDeg);
+  target.sky_rates_rps = {0.5 * kDeg, 0.1 * kDeg};
+  double worst = 0.0;
+  while (sim.t_s() < 10.0) {
+    sim.tick(target);
+    target.azel.az_rad += target.sky_rates_rps.az_rps * 0.005;
+    target.azel.el_rad += target.sky_rates_rps.el_rps * 0.005;
+    if (sim.t_s() > 5.0) worst = std::max(worst, sim.true_error_rad);
+  }
+  EXPECT_LT(worst, 0.3 * kDeg);
+}
+
+// CTL-13: mode outputs: hold freezes the azimuth (position at the entry angle), fault drops torque
+// and disables the PWM output, magnetometer calibration spins the azimuth at the set rate, stow
+// drives both joints to the stow angles.
+TEST(PointingController, ModeOutputs) {
+  PointingControllerConfig cfg;
+  cfg.stow_el_rad = 0.0;
+  GimbalSim sim(cfg, BaseMotion{[](double) { return Eigen::Matrix3d::Identity(); }}, 0.0);
+  const TargetInput target = fixed_target(1.0, 30.0 * kDeg);
+  for (int k = 0; k < 400; ++k) sim.tick(target);
+
+  sim.attitude_valid = false;
+  ControlOutputs out = sim.tick(target);
+  EXPECT_EQ(out.mode, Mode::hold);
+  EXPECT_EQ(out.az.mode, AzCommandMode::position);
+  const double frozen = out.az.joint_rad;
+  for (int k = 0; k < 20; ++k) out = sim.tick(target);
+  EXPECT_DOUBLE_EQ(out.az.joint_rad, frozen);
+  sim.attitude_valid = true;
+
+  CommandInput cal;
+  cal.calibrate = CalibrationKind::mag_spin;
+  out = sim.tick(target, cal);
+  EXPECT_EQ(out.mode, Mode::calibrating);
+  EXPECT_EQ(out.az.mode, AzCommandMode::velocity);
+  EXPECT_NEAR(out.az.joint_rate_rps, cfg.calibration_rate_rps, 1e-12);
+  CommandInput done;
+  done.calibration_done = true;
+  out = sim.tick(target, done);
+  EXPECT_EQ(out.mode, Mode::init);
+
+  CommandInput stow;
+  stow.stow = true;
+  for (int k = 0; k < 2000; ++k) out = sim.tick(target, stow);
+  EXPECT_EQ(out.mode, Mode::stow);
+  EXPECT_NEAR(out.el.joint_deg, 0.0, 1e-9);
+  EXPECT_NEAR(std::remainder(out.az.joint_rad, 2.0 * 3.14159265358979323846), 0.0, 1e-9);
+
+  CommandInput broken;
+  broken.unrecoverable_fault = true;
+  out = sim.tick(target, broken);
+  EXPECT_EQ(out.mode, Mode::fault);
+  EXPECT_EQ(out.az.mode, AzCommandMode::torque_off);
+  EXPECT_FALSE(out.el.enable);
+}
+
+}  // namespace
+}  // namespace pointing::control

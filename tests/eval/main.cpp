@@ -1,0 +1,74 @@
+// pointing-eval: offline evaluations that print a table and, last, one JSON object (DESIGN.md contracts).
+//   pointing-eval step                 controller step metrics, ours beside the paper's
+//   pointing-eval fusion [--seed N]    estimator jitter (built when tests/eval/fusion_eval.cpp exists)
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "tests/eval/step_eval.hpp"
+#ifdef POINTING_EVAL_HAVE_FUSION
+#include "tests/eval/fusion_eval.hpp"
+#endif
+
+namespace {
+
+nlohmann::json number_or_null(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+}
+
+nlohmann::json to_json(const pointing::eval::StepMetrics& m) {
+  return {{"rise_s", number_or_null(m.rise_s)},
+          {"settling_s", number_or_null(m.settling_s)},
+          {"overshoot_pct", number_or_null(m.overshoot_pct)},
+          {"ss_error_rad", number_or_null(m.ss_error_rad)},
+          {"stable", m.stable}};
+}
+
+int run_step() {
+  using pointing::eval::StepCase;
+  const pointing::eval::StepEvalConfig cfg;
+  const auto cases = pointing::eval::run_step_eval(cfg);
+  std::printf("1 rad step at %.0f Hz (1 sample computation delay + ZOH)\n", cfg.loop_rate_hz);
+  std::printf("%-9s %-14s %8s %10s %9s %12s %-8s %s\n", "plant", "controller", "rise_s", "settle_s", "OS_%",
+              "ss_err_rad", "stable", "note");
+  nlohmann::json out = {{"paper_tf", nlohmann::json::object()}, {"servo", nlohmann::json::object()}};
+  for (const StepCase& c : cases) {
+    const auto& m = c.metrics;
+    std::printf("%-9s %-14s %8.3f %10.3f %9.2f %12.2e %-8s %s\n", c.plant.c_str(), c.controller.c_str(),
+                m.rise_s, m.settling_s, m.overshoot_pct, m.ss_error_rad, m.stable ? "yes" : "UNSTABLE",
+                c.note.c_str());
+    if (c.controller == "ours" || c.controller == "paper") {
+      out[c.plant][c.controller] = to_json(m);
+    }
+  }
+  std::cout << out.dump() << std::endl;
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::string verb = argc > 1 ? argv[1] : "";
+  if (verb == "step") {
+    return run_step();
+  }
+  if (verb == "fusion") {
+#ifdef POINTING_EVAL_HAVE_FUSION
+    unsigned seed = 1;
+    for (int i = 2; i + 1 < argc; ++i) {
+      if (std::string(argv[i]) == "--seed")
+        seed = static_cast<unsigned>(std::strtoul(argv[i + 1], nullptr, 10));
+    }
+    return pointing::eval::run_fusion_eval(seed, std::cout);
+#else
+    std::cerr << "pointing-eval: fusion evaluation not built (tests/eval/fusion_eval.cpp missing)\n";
+    return 2;
+#endif
+  }
+  std::cerr << "usage: pointing-eval step | fusion [--seed N]\n";
+  return verb == "--help" || verb == "-h" ? 0 : 2;
+}

@@ -63,6 +63,11 @@ TEST(Ak8975, InvisibleUntilTheMpuOpensItsBypass) {  // I2C-20, I2C-16
   const auto st = mag.start();
   ASSERT_FALSE(st.has_value());
   EXPECT_EQ(st.error().rfind("AK8975 not found on /dev/i2c-1 at 0x0C: NACK", 0), 0u) << st.error();
+  // Re-probed with doubling back-off: at +10, 30, 70, 150, 310, 630 ms within the first second.
+  run_for(mag, clk, 1000);
+  EXPECT_EQ(mag.state(), DriverState::lost);
+  EXPECT_GE(mag.counters().nack, 6u);
+  EXPECT_LE(mag.counters().nack, 8u);
 }
 
 TEST(Ak8975, ReadsFuseRomAndReturnsAdjustedFieldInMicrotesla) {  // I2C-20, I2C-21, I2C-22

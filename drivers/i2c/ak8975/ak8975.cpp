@@ -56,20 +56,23 @@ Result<void, std::string> Ak8975::start() {
 
 bool Ak8975::probe_and_read_fuse(std::int64_t now) {
   std::uint8_t wia = 0;
-  auto st = read_regs(bus_, cfg_.address, reg(Register::WIA), {&wia, 1});
-  if (!st) return fail(st.error(), now, false), false;
-  if (wia != kWiaValue) {
+  I2cStatus st = read_regs(bus_, cfg_.address, reg(Register::WIA), {&wia, 1});
+  if (st && wia != kWiaValue) {
     ++counters_.bad_register;
-    return go_lost(now), false;
+    go_lost(now);
+    return false;
   }
-  state_ = DriverState::configure;
-  // ASA is valid only in fuse-ROM access mode (datasheet §8.3.11); return to power-down after.
-  st = write_reg(bus_, cfg_.address, reg(Register::CNTL), CNTL_FUSE_ROM);
-  if (!st) return fail(st.error(), now, false), false;
-  st = read_regs(bus_, cfg_.address, reg(Register::ASAX), asa_);
-  if (!st) return fail(st.error(), now, false), false;
-  st = write_reg(bus_, cfg_.address, reg(Register::CNTL), CNTL_POWER_DOWN);
-  if (!st) return fail(st.error(), now, false), false;
+  if (st) {
+    state_ = DriverState::configure;
+    // ASA is valid only in fuse-ROM access mode (datasheet §8.3.11); return to power-down after.
+    st = write_reg(bus_, cfg_.address, reg(Register::CNTL), CNTL_FUSE_ROM);
+  }
+  if (st) st = read_regs(bus_, cfg_.address, reg(Register::ASAX), asa_);
+  if (st) st = write_reg(bus_, cfg_.address, reg(Register::CNTL), CNTL_POWER_DOWN);
+  if (!st) {
+    fail(st.error(), now, false);
+    return false;
+  }
   state_ = DriverState::running;
   measuring_ = false;
   consecutive_failures_ = 0;
@@ -86,11 +89,8 @@ std::optional<MagSample> Ak8975::poll() {
     case DriverState::running:
       return step_running(now);
     case DriverState::lost:
-      if (probe_and_read_fuse(now)) {
-        ++counters_.reconfigures;
-      } else if (state_ == DriverState::lost) {
-        next_action_ns_ = now + backoff_.next_delay_ns();
-      }
+      // A failed probe has already scheduled the next attempt (go_lost, back-off).
+      if (probe_and_read_fuse(now)) ++counters_.reconfigures;
       return std::nullopt;
     default:
       probe_and_read_fuse(now);

@@ -123,7 +123,7 @@ void Hmc5883l::after_probe(std::int64_t now) {
   next_action_ns_ = now;
 }
 
-bool Hmc5883l::check_id(std::int64_t now) {
+bool Hmc5883l::check_id() {
   std::array<std::uint8_t, 3> id{};
   const auto st = read_regs(bus_, cfg_.address, reg(Register::ID_A), id);
   if (!st) {
@@ -134,7 +134,6 @@ bool Hmc5883l::check_id(std::int64_t now) {
     ++counters_.bad_register;
     return false;
   }
-  (void)now;
   return true;
 }
 
@@ -144,14 +143,14 @@ std::optional<MagSample> Hmc5883l::poll() {
   switch (state_) {
     case DriverState::probe:
     case DriverState::reset:
-      if (check_id(now)) {
+      if (check_id()) {
         after_probe(now);
       } else {
         go_lost(now);
       }
       break;
     case DriverState::lost:
-      if (check_id(now)) {
+      if (check_id()) {
         ++counters_.reconfigures;
         after_probe(now);
       } else {

@@ -66,7 +66,7 @@ class Hmc5883l {
 
  private:
   enum class StPhase : std::uint8_t { setup_pos, collect_pos, setup_neg, collect_neg };
-  bool check_id(std::int64_t now);
+  bool check_id();
   void step_self_test(std::int64_t now);
   void step_configure(std::int64_t now);
   std::optional<MagSample> step_running(std::int64_t now);

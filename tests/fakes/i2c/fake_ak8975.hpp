@@ -19,6 +19,8 @@
 
 namespace pointing::fakes::i2c {
 
+// Per measurement (HMC5883L: per averaged internal sample), before quantisation; runs under the
+// fake's lock, so it must not call back into the fake.
 using MagNoiseHook = std::function<void(std::int64_t t_sample_ns, Vec3d& field_ut)>;
 
 class FakeAk8975 final : public FakeI2cDevice {

@@ -20,7 +20,9 @@
 
 namespace pointing::fakes::i2c {
 
-// Called once per latched sample, before quantisation; may add noise, bias, or replace values.
+// Called once per latched sample, before quantisation; may add noise, bias, or replace values
+// (so it can also sample the world model at t_sample_ns). Runs under the fake's lock: it must not
+// call back into the fake.
 using ImuNoiseHook =
     std::function<void(std::int64_t t_sample_ns, Vec3d& accel_mps2, Vec3d& gyro_rps, double& temp_c)>;
 

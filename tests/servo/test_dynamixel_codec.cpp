@@ -207,7 +207,7 @@ TEST(Protocol2, ResynchronisesAndSkipsInstructionFrames) {
   ASSERT_TRUE(dxl::v2::encode_status(1, 0x84, params, good));
   Bytes stream = {0xFD, 0x00, 0xFF, 0xFF, 0xFD};
   Bytes pb = bytes(ping), gb = bytes(good), bad = gb;
-  bad[8] ^= 0x40;
+  bad.at(8) ^= 0x40;
   stream.insert(stream.end(), pb.begin(), pb.end());
   stream.insert(stream.end(), bad.begin(), bad.end());
   stream.insert(stream.end(), gb.begin(), gb.end());

@@ -154,6 +154,21 @@ TEST(Mx28P1, StateScaling) {
   EXPECT_EQ(s->error_bits, 0);
 }
 
+// The fake's physical-unit interface (used by the bench) agrees with the driver's scaling.
+TEST(Mx28P1, FakePhysicalUnitsRoundTripThroughTheDriver) {
+  Rig rig(1, cfg(dxl::Mx28Mode::velocity));
+  rig.fake.set_present_horn(kPi / 2, -11.4, 0.25, 11.1, 41.0);
+  ASSERT_TRUE(rig.servo->start());
+  const auto s = rig.servo->read_state_sync();
+  ASSERT_TRUE(s);
+  EXPECT_NEAR(s->joint_rad, kPi / 4, 1e-3);
+  EXPECT_NEAR(s->joint_rate_rps, -11.4 * 2 * kPi / 60.0 / 2.0, 1e-9);
+  EXPECT_NEAR(s->load_frac, 0.25, 1e-9);
+  EXPECT_NEAR(s->voltage_v, 11.1, 1e-9);
+  ASSERT_TRUE(rig.servo->command_sync(velocity(-1.0)));
+  EXPECT_NEAR(rig.fake.commanded_horn_rpm(), -2.0 * 60.0 / (2 * kPi), 0.114 / 2);
+}
+
 TEST(Mx28P1, DirectionSignInvertsEverything) {
   auto c = cfg(dxl::Mx28Mode::velocity);
   c.direction_sign = -1;

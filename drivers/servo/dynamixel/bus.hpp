@@ -12,7 +12,8 @@
 // block (tcdrain() only when a direction line is configured; it waits for the bytes in flight,
 // ~10 µs/byte at 1 Mbps). transact() is a synchronous wrapper for start-up and tests: it runs the
 // io_context itself until the transaction completes, so call it only when no other thread runs
-// that io_context.
+// that io_context. Destroy a Bus only after its io_context has stopped running: handlers still
+// queued hold a pointer to it.
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/serial_port.hpp>
 #include <boost/asio/steady_timer.hpp>

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <stdexcept>
 
 #include "drivers/servo/dynamixel/mx28_registers.hpp"
@@ -149,6 +150,48 @@ void FakeMx28::set_present(std::int32_t position, std::int32_t speed, std::int32
     set_table_value(reg2::present_input_voltage.address, 2, voltage_x10);
     set_table_value(reg2::present_temperature.address, 1, temp_c);
   }
+}
+
+void FakeMx28::set_present_horn(double horn_rad, double horn_rpm, double load_frac, double voltage_v,
+                                double temp_c) {
+  constexpr double kTwoPi = 6.283185307179586;
+  const auto counts = static_cast<std::int64_t>(std::llround(horn_rad * 4096.0 / kTwoPi));
+  const auto volts = static_cast<std::uint16_t>(std::clamp(std::lround(voltage_v * 10.0), 0L, 255L * 4));
+  const auto temp = static_cast<std::uint8_t>(std::clamp(std::lround(temp_c), 0L, 255L));
+  if (opt_.protocol == 1) {
+    // Bits 9:0 magnitude, bit 10 = CW (HARDWARE.md §6.2).
+    const auto dir_mag = [](double v, double per_unit) {
+      const long mag = std::min(1023L, std::lround(std::fabs(v) / per_unit));
+      return static_cast<std::int32_t>(v < 0.0 && mag > 0 ? (mag | 0x400) : mag);
+    };
+    const bool multi_turn = commanded().mode == Mode::multi_turn;
+    const std::int64_t pos =
+        multi_turn ? std::clamp<std::int64_t>(counts, -28672, 28672) : ((counts % 4096) + 4096) % 4096;
+    set_present(static_cast<std::int32_t>(pos), dir_mag(horn_rpm, reg1::kSpeedRpmPerUnit),
+                dir_mag(load_frac, reg1::kLoadFracPerUnit),
+                static_cast<std::uint16_t>(std::min<int>(volts, 255)), temp);
+  } else {
+    set_present(static_cast<std::int32_t>(counts),
+                static_cast<std::int32_t>(std::lround(horn_rpm / reg2::kVelocityRpmPerUnit)),
+                static_cast<std::int32_t>(std::lround(load_frac / reg2::kLoadFracPerUnit)), volts, temp);
+  }
+}
+
+double FakeMx28::commanded_horn_rpm() const {
+  const Commanded c = commanded();
+  if (opt_.protocol == 1) {
+    if (c.mode != Mode::wheel) {
+      return 0.0;  // joint/multi-turn Moving Speed is a limit, not a command
+    }
+    const double mag = (c.moving_speed & 0x3FF) * reg1::kSpeedRpmPerUnit;
+    return (c.moving_speed & 0x400) != 0 ? -mag : mag;
+  }
+  return c.goal_velocity * reg2::kVelocityRpmPerUnit;
+}
+
+double FakeMx28::commanded_goal_horn_rad() const {
+  constexpr double kTwoPi = 6.283185307179586;
+  return commanded().goal_position * kTwoPi / 4096.0;
 }
 
 void FakeMx28::set_hardware_error(std::uint8_t bits) {

@@ -62,6 +62,16 @@ class FakeMx28 {
   void set_present(std::int32_t position, std::int32_t speed, std::int32_t load, std::uint16_t voltage_x10,
                    std::uint8_t temp_c);
 
+  // The same in physical units at the horn (for the bench's world model): continuous horn angle,
+  // horn speed (CCW positive), load fraction of max torque (CCW positive), volts, °C. Encoded as
+  // the firmware would: 1.0 joint/wheel mode wraps the angle to 0..4095, multi-turn keeps it
+  // signed; 1.0 speed/load use the bit-10 direction encoding; 2.0 uses two's complement.
+  void set_present_horn(double horn_rad, double horn_rpm, double load_frac, double voltage_v, double temp_c);
+  // The commanded horn speed (1.0 Moving Speed in wheel mode / 2.0 Goal Velocity) in rpm, CCW
+  // positive, and the commanded goal position in horn radians (raw goal × 2π / 4096).
+  double commanded_horn_rpm() const;
+  double commanded_goal_horn_rad() const;
+
   std::uint32_t table_value(std::uint16_t address, std::uint8_t size) const;
   void set_table_value(std::uint16_t address, std::uint8_t size, std::uint32_t value);
 

@@ -6,3 +6,7 @@ pointing_add_test(NAME gps_nmea_tests
 pointing_add_test(NAME gps_source_tests
   SOURCES serial_source_test.cpp gpsd_client_test.cpp
   LIBS pointing_gps pointing_fake_gps)
+pointing_add_benchmark(NAME gps_bench SOURCES gps_bench.cpp LIBS pointing_gps)
+# Boost.Asio 1.74 trips GCC 12's -Wnull-dereference at -O2 (see drivers/gps/CMakeLists.txt).
+set_source_files_properties(serial_source_test.cpp gpsd_client_test.cpp
+  PROPERTIES COMPILE_OPTIONS -Wno-null-dereference)

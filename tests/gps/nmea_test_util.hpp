@@ -13,7 +13,13 @@ namespace pointing::drivers::gps::test {
 inline std::string sentence(std::string_view body) {
   char cs[8];
   std::snprintf(cs, sizeof cs, "*%02X\r\n", nmea_checksum(body));
-  return "$" + std::string(body) + cs;
+  // Appended piecewise: GCC 12 -O3 raises a false -Wrestrict on "$" + std::string (PR 105329).
+  std::string out;
+  out.reserve(body.size() + 6);
+  out.push_back('$');
+  out.append(body);
+  out.append(cs);
+  return out;
 }
 
 inline std::vector<GpsFix> feed_all(NmeaParser& p, std::string_view bytes, std::int64_t t_ns = 1000) {

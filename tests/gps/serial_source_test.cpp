@@ -36,11 +36,17 @@ bool run_until(boost::asio::io_context& io, const std::function<bool()>& done,
   return done();
 }
 
+FakeGpsPtyConfig pty_config(const std::string& symlink) {
+  FakeGpsPtyConfig c;
+  c.symlink_path = symlink;
+  return c;
+}
+
 class SerialSource : public ::testing::Test {
  protected:
   SerialSource()
       : link_(std::string("/tmp/pointing_gps_test_") + std::to_string(::getpid())),
-        fake_(FakeGpsPtyConfig{.emitter = {}, .symlink_path = link_}),
+        fake_(pty_config(link_)),
         source_(io_,
                 SerialGpsConfig{.device = link_,
                                 .baud = 4800,

@@ -64,7 +64,12 @@ std::string NmeaEmitter::frame(const std::string& body) {
   for (char c : body) sum ^= static_cast<unsigned char>(c);
   char cs[8];
   std::snprintf(cs, sizeof cs, "*%02X\r\n", sum & 0xffU);
-  return "$" + body + cs;
+  std::string out;  // piecewise: GCC 12 -O3 raises a false -Wrestrict on "$" + std::string
+  out.reserve(body.size() + 6);
+  out.push_back('$');
+  out.append(body);
+  out.append(cs);
+  return out;
 }
 
 bool NmeaEmitter::has_fix(const FakeGpsState& s) const {
@@ -75,9 +80,9 @@ std::string NmeaEmitter::burst(const FakeGpsState& s) const {
   const Civil c = to_civil(s.utc_unix_ns);
   const bool fix = has_fix(s);
   const std::string& t = config_.talker;
-  char time[16];
+  char time[48];
   std::snprintf(time, sizeof time, "%02d%02d%02d.%03d", c.hh, c.mm, c.ss, c.ms);
-  char buf[160];
+  char buf[320];
   std::string out;
   if (config_.zda) {
     std::snprintf(buf, sizeof buf, "%sZDA,%s,%02d,%02d,%04d,,", t.c_str(), time, c.day, c.month, c.year);
@@ -100,7 +105,7 @@ std::string NmeaEmitter::burst(const FakeGpsState& s) const {
     out += frame(t + "GSV,2,1,08,01,45,030,40,02,30,090,38,03,60,150,42,04,15,210,33");
     out += frame(t + "GSV,2,2,08,05,70,270,45,06,20,330,30,07,10,000,28,08,50,180,41");
   }
-  char date[8];
+  char date[24];
   std::snprintf(date, sizeof date, "%02d%02d%02d", c.day, c.month, c.year % 100);
   if (fix) {
     std::snprintf(buf, sizeof buf, "%sRMC,%s,A,%s,%s,%.2f,%.2f,%s,,", t.c_str(), time,

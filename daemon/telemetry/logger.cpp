@@ -142,6 +142,7 @@ void TelemetryLogger::service(bool final_pass) {
     popped_.fetch_add(1, std::memory_order_release);
   });
   now = mono_now_ns();
+  if (final_pass) last_dropout_ns_ = 0;
   report_dropouts(now);
 
   if (fd_ >= 0) {
@@ -219,8 +220,11 @@ void TelemetryLogger::append_event(std::int64_t now_ns, EventCode code, Severity
 
 void TelemetryLogger::report_dropouts(std::int64_t now_ns) {
   // Like ULog's dropout message: once there is room again, say how many records never arrived.
+  // At most one per fsync period, so an overloaded logger does not flood the card and the journal.
   const std::uint64_t dropped = queue_->dropped() + soft_dropped_.load(std::memory_order_relaxed);
-  if (dropped == drops_reported_ || fd_ < 0) return;
+  if (dropped == drops_reported_ || fd_ < 0 || now_ns - last_dropout_ns_ < to_ns(config_.fsync_period))
+    return;
+  last_dropout_ns_ = now_ns;
   const std::uint64_t n = dropped - drops_reported_;
   drops_reported_ = dropped;
   append_event(now_ns, EventCode::log_dropout, Severity::warning, static_cast<std::int64_t>(n),

@@ -108,6 +108,7 @@ class TelemetryLogger {
   std::int64_t utc_minus_mono_ns_ = 0;
   UtcSource utc_source_ = UtcSource::none;
   std::uint64_t drops_reported_ = 0;
+  std::int64_t last_dropout_ns_ = 0;
   std::uint64_t discarded_at_degrade_ = 0;
   std::vector<std::byte> buffer_;
   std::uint64_t buffered_records_ = 0;

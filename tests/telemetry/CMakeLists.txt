@@ -5,11 +5,11 @@ target_link_libraries(telemetry-stress-writer PRIVATE pointing_options pointing_
 
 pointing_add_test(NAME telemetry_format_tests SOURCES schema_format_test.cpp reader_recovery_test.cpp export_test.cpp
                   LIBS pointing_telemetry)
-pointing_add_test(NAME telemetry_logger_tests SOURCES logger_test.cpp LIBS pointing_telemetry)
+pointing_add_test(NAME telemetry_logger_tests SOURCES logger_test.cpp LIBS pointing_telemetry spdlog::spdlog)
 pointing_add_test(NAME telemetry_crash_tests SOURCES crash_test.cpp LIBS pointing_telemetry TIMEOUT 90)
 add_dependencies(telemetry_crash_tests telemetry-stress-writer)
 
-pointing_add_benchmark(NAME telemetry_bench SOURCES telemetry_bench.cpp LIBS pointing_telemetry)
+pointing_add_benchmark(NAME telemetry_bench SOURCES telemetry_bench.cpp LIBS pointing_telemetry spdlog::spdlog)
 
 # plot_log.py on a log the stress writer produced. Debian's python3 (python3-matplotlib); exits 77
 # (skipped) when matplotlib is missing.
@@ -23,3 +23,5 @@ if(POINTING_SYSTEM_PYTHON3)
            COMMAND sh -c "rm -rf '${_plot_dir}' && '$<TARGET_FILE:telemetry-stress-writer>' --dir '${_plot_dir}/logs' --duration-s 2 --rotate-bytes 65536 >/dev/null && '${POINTING_SYSTEM_PYTHON3}' '${CMAKE_SOURCE_DIR}/scripts/plot_log.py' '${_plot_dir}'/logs/*.ptlm --out '${_plot_dir}/plots' --check")
   set_tests_properties(telemetry_plot_log PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77)
 endif()
+
+pointing_add_fuzzer(NAME telemetry_reader_fuzz SOURCES reader_fuzz.cpp LIBS pointing_telemetry)

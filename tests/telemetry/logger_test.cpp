@@ -8,7 +8,11 @@
 #include <chrono>
 #include <condition_variable>
 #include <mutex>
+#include <sstream>
 #include <thread>
+
+#include <spdlog/sinks/ostream_sink.h>
+#include <spdlog/spdlog.h>
 
 #include "daemon/common/mono_clock.hpp"
 #include "daemon/telemetry/format.hpp"
@@ -186,11 +190,14 @@ TEST(TelemetryLogger, StalledDiskDropsAndCountsButNeverBlocksTheProducer) {
     return io->blocked();
   }));
   const auto before = logger.stats();
-  // 400 ms of a 200 Hz loop pushing 5 records per tick while the disk is stuck.
+  // A 200 Hz loop pushing 5 records per tick while the disk is stuck: at least 400 ms, and until
+  // the queue (256 records) has overflowed (at most 3 s; a loaded CI machine sleeps long).
   std::int64_t worst_ns = 0;
-  const std::int64_t t_end = mono_now_ns() + 400'000'000;
+  const std::int64_t t_min = mono_now_ns() + 400'000'000;
+  const std::int64_t t_max = mono_now_ns() + 3'000'000'000;
   std::uint64_t i = 1000;
-  while (mono_now_ns() < t_end) {
+  while (mono_now_ns() < t_max &&
+         (mono_now_ns() < t_min || logger.stats().records_dropped == before.records_dropped)) {
     for (int k = 0; k < 5; ++k) worst_ns = std::max(worst_ns, push_ticks(logger, i++, 1, 0));
     std::this_thread::sleep_for(5ms);
   }
@@ -198,6 +205,7 @@ TEST(TelemetryLogger, StalledDiskDropsAndCountsButNeverBlocksTheProducer) {
   EXPECT_GT(during.records_dropped, before.records_dropped);
   EXPECT_EQ(during.records_written, before.records_written);  // nothing got through
   // The producer never waited on the stalled disk (a blocked push would take >= 400 ms).
+  EXPECT_TRUE(io->blocked());
   EXPECT_LT(worst_ns, 20'000'000) << "worst push " << worst_ns << " ns";
   io->stall(false);
   ASSERT_TRUE(wait_until([&] { return logger.stats().records_written > during.records_written; }));
@@ -383,6 +391,31 @@ TEST(TelemetryLogger, FreeSpaceFloorDeletesOldestThenDegrades) {
   // Never written much below the floor: at most a rotation's worth of data past it.
   EXPECT_GT(*free + c.rotate_bytes + 16 * 1024, c.free_space_floor_bytes);
   logger.stop();
+}
+
+}  // namespace
+}  // namespace pointing::telemetry
+
+namespace pointing::telemetry {
+namespace {
+
+// TLM-12: events reach the journal (spdlog) from the logger thread, with their text.
+TEST(TelemetryLogger, EventsAreCopiedToSpdlogByTheLoggerThread) {
+  auto stream = std::make_shared<std::ostringstream>();
+  auto sink = std::make_shared<spdlog::sinks::ostream_sink_mt>(*stream);
+  auto previous = spdlog::default_logger();
+  spdlog::set_default_logger(std::make_shared<spdlog::logger>("test", sink));
+  {
+    ScratchDir d;
+    TelemetryLogger logger(small_config(d.path()));
+    ASSERT_TRUE(logger.start());
+    ASSERT_TRUE(logger.log(
+        make_event_record(mono_now_ns(), {}, EventCode::fault, Severity::error, 17, "servo status timeout")));
+    logger.stop();
+  }
+  spdlog::set_default_logger(previous);
+  EXPECT_NE(stream->str().find("servo status timeout"), std::string::npos) << stream->str();
+  EXPECT_NE(stream->str().find("value=17"), std::string::npos) << stream->str();
 }
 
 }  // namespace

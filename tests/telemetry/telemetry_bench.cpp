@@ -9,6 +9,7 @@
 #include <benchmark/benchmark.h>
 #include <stdlib.h>
 
+#include <spdlog/spdlog.h>
 #include <filesystem>
 #include <thread>
 
@@ -31,6 +32,7 @@ std::string bench_dir(const char* name) {
 }
 
 tlm::TelemetryLoggerConfig config(const std::string& dir) {
+  spdlog::set_level(spdlog::level::err);  // dropout notices would drown the table
   tlm::TelemetryLoggerConfig c;
   c.dir = dir;
   c.free_space_floor_bytes = 16 << 20;
@@ -49,7 +51,8 @@ void BM_Push(benchmark::State& state) {
     benchmark::DoNotOptimize(logger.log(t));
     if (++n % 1024 == 0) {  // keep the queue from filling, so every push is a real enqueue
       state.PauseTiming();
-      while (logger.stats().records_written + 64 < logger.stats().records_pushed) std::this_thread::yield();
+      // The logger's write buffer holds < 16 KiB (~115 ticks); beyond that the lag is queue depth.
+      while (logger.stats().records_written + 512 < logger.stats().records_pushed) std::this_thread::yield();
       state.ResumeTiming();
     }
   }

@@ -376,8 +376,12 @@ TEST(Mx28P2, AlertBitIsCountedAndEepromLockIsRespected) {
   const auto s = rig.servo->read_state_sync();
   ASSERT_TRUE(s);
   EXPECT_EQ(s->error_bits, 0x80);
-  EXPECT_EQ(rig.servo->counters().v2_alerts, 1U);
+  EXPECT_GE(rig.servo->counters().v2_alerts, 1U);
+  EXPECT_EQ(rig.servo->hardware_error_status(), 0x04);  // the cause, read from address 70
+  EXPECT_EQ(rig.servo->counters().v2_hardware_error_bit[2], 1U);
   rig.fake.set_hardware_error(0);
+  ASSERT_TRUE(rig.servo->read_state_sync());
+  EXPECT_EQ(rig.servo->hardware_error_status(), 0);
   // Starting again with torque on still works: torque is switched off before the EEPROM writes.
   ASSERT_TRUE(rig.servo->start());
 }

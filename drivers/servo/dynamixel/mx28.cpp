@@ -443,6 +443,24 @@ void Mx28::async_read_state(StateHandler done) {
       done(s);
       return;
     }
+    if (protocol() == Protocol::v2 && (r.packet.error & kV2AlertBit) != 0) {
+      // Alert: the cause is in Hardware Error Status (address 70, HARDWARE.md §6.3).
+      async_read(p2::hardware_error_status, [this, done, s](const Result<StatusPacket, Mx28Error>& hw) {
+        if (hw) {
+          hardware_error_status_ = hw->params[0];
+          for (int bit = 0; bit < 8; ++bit) {
+            if ((hardware_error_status_ & (1U << bit)) != 0) {
+              ++counters_.v2_hardware_error_bit[static_cast<std::size_t>(bit)];
+            }
+          }
+        }
+        maybe_verify(done, s);
+      });
+      return;
+    }
+    if (protocol() == Protocol::v2) {
+      hardware_error_status_ = 0;
+    }
     maybe_verify(done, s);
   });
   if (!started) {

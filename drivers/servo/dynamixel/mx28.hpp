@@ -65,6 +65,7 @@ struct Mx28Counters {
   std::array<std::uint64_t, 7> v1_error_bit{};     // per 1.0 ERROR bit (index = bit number)
   std::array<std::uint64_t, 8> v2_error_number{};  // per 2.0 error number
   std::uint64_t v2_alerts = 0;
+  std::array<std::uint64_t, 8> v2_hardware_error_bit{};  // per Hardware Error Status bit, read on alert
 };
 
 class Mx28 {
@@ -91,6 +92,8 @@ class Mx28 {
   std::uint16_t model_number() const noexcept { return model_number_; }
   std::uint8_t firmware_version() const noexcept { return firmware_; }
   bool torque_on() const noexcept { return torque_on_; }
+  // 2.0: Hardware Error Status (address 70) as read after the last alert; 0 when clear.
+  std::uint8_t hardware_error_status() const noexcept { return hardware_error_status_; }
   const Mx28Config& config() const noexcept { return config_; }
 
  private:
@@ -121,7 +124,7 @@ class Mx28 {
   std::uint16_t model_number_ = 0;
   std::uint8_t firmware_ = 0;
   bool torque_on_ = false;
-  std::int64_t hold_goal_raw_ = 0;
+  std::uint8_t hardware_error_status_ = 0;
   std::uint64_t reads_since_verify_ = 0;
   std::size_t verify_index_ = 0;
   Mx28Counters counters_{};

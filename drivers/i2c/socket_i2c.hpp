@@ -16,7 +16,9 @@
 namespace pointing::drivers::i2c {
 
 struct SocketI2cOptions {
-  std::int64_t timeout_ns = 20'000'000;  // per transaction; a real 14-byte read at 400 kHz is ~0.4 ms
+  // Per transaction. A real 15-byte read at 400 kHz takes ~0.4 ms; the margin is for a loaded bench
+  // host (the fake chips share the CPU with the daemon). Bounds how long poll() can block.
+  std::int64_t timeout_ns = 50'000'000;
 };
 
 class SocketI2c final : public I2cBus {

@@ -26,7 +26,7 @@ struct Rig {
   Rig() {
     bus.attach(chip);
     EXPECT_TRUE(mpu.start().has_value());
-    run_for(mpu, clk, 150);  // bypass open
+    run_for(mpu, clk, 200);  // bypass open
   }
 };
 

@@ -82,7 +82,7 @@ TEST(Mpu9150, ProbeResetsAndWritesConfiguration) {  // I2C-10, I2C-11
   rig.chip.poke(r::reg(r::Register::SMPLRT_DIV), 0x55);  // must be wiped by the reset
   ASSERT_TRUE(drv.start().has_value());
   EXPECT_EQ(drv.state(), DriverState::reset);
-  run_for(drv, rig.clk, 150);
+  run_for(drv, rig.clk, 200);
   EXPECT_EQ(drv.state(), DriverState::running);
   EXPECT_EQ(rig.chip.peek(r::reg(r::Register::PWR_MGMT_1)), 0x01);  // awake, PLL X gyro
   EXPECT_EQ(rig.chip.peek(r::reg(r::Register::SMPLRT_DIV)), 4);
@@ -100,7 +100,7 @@ TEST(Mpu9150, NoBypassLeavesBypassBitClear) {  // I2C-11
   cfg.i2c_bypass = false;
   Mpu9150 drv(rig.bus, cfg, rig.clk.fn());
   ASSERT_TRUE(drv.start().has_value());
-  run_for(drv, rig.clk, 150);
+  run_for(drv, rig.clk, 200);
   EXPECT_EQ(drv.state(), DriverState::running);
   EXPECT_EQ(rig.chip.peek(r::reg(r::Register::INT_PIN_CFG)), 0);
 }
@@ -133,7 +133,7 @@ TEST(Mpu9150, SamplesMatchPhysicalInputInSiUnits) {  // I2C-12
   rig.chip.set_temp_c(-12.5);
   Mpu9150 drv(rig.bus, Mpu9150Config{}, rig.clk.fn());
   ASSERT_TRUE(drv.start().has_value());
-  run_for(drv, rig.clk, 150);
+  run_for(drv, rig.clk, 200);
   const auto samples = run_for(drv, rig.clk, 100);
   ASSERT_GE(samples.size(), 19u);
   const ImuSample& s = samples.back();
@@ -157,7 +157,7 @@ TEST(Mpu9150, FullScaleRegistersChangeScalingAndClipAtRange) {  // I2C-11, I2C-1
   rig.chip.set_specific_force_mps2({3.0 * kG, -0.5 * kG, 0.0});     // x beyond ±2 g
   rig.chip.set_rate_rps({300 * kDegToRad, -100 * kDegToRad, 0.0});  // x beyond ±250 °/s
   ASSERT_TRUE(drv.start().has_value());
-  run_for(drv, rig.clk, 150);
+  run_for(drv, rig.clk, 200);
   auto samples = run_for(drv, rig.clk, 20);
   ASSERT_FALSE(samples.empty());
   EXPECT_NEAR(samples.back().accel_mps2[0], 32767.0 / 16384.0 * kG, 1e-9);  // clipped
@@ -175,7 +175,7 @@ TEST(Mpu9150, DeliversTheConfiguredRateAndCountsNotReady) {  // I2C-13
     cfg.sample_rate_hz = rate_hz;
     Mpu9150 drv(rig.bus, cfg, rig.clk.fn());
     ASSERT_TRUE(drv.start().has_value());
-    run_for(drv, rig.clk, 150, 0.25);
+    run_for(drv, rig.clk, 200, 0.25);
     const auto samples = run_for(drv, rig.clk, 1000, 0.25);  // poll at 4 kHz for 1 s
     EXPECT_NEAR(static_cast<double>(samples.size()), rate_hz, 0.01 * rate_hz + 2) << rate_hz;
     EXPECT_GT(drv.counters().data_not_ready, 0u);  // polling faster than the chip samples
@@ -200,11 +200,12 @@ TEST(Mpu9150, BrownOutIsDetectedAndReconfigured) {  // I2C-14
   MpuRig rig;
   Mpu9150 drv(rig.bus, Mpu9150Config{}, rig.clk.fn());
   ASSERT_TRUE(drv.start().has_value());
-  run_for(drv, rig.clk, 150);
+  run_for(drv, rig.clk, 200);
   ASSERT_EQ(drv.state(), DriverState::running);
   rig.chip.brown_out();  // all registers back to power-on values: asleep, ±250 °/s, no bypass
   const std::size_t table = drv.register_table().size();
-  // One entry per 10 reads: the whole table is checked within table × 10 reads (5 ms each).
+  // One entry per 10 reads: the whole table is checked within table × 10 reads (5 ms each), then reset (100
+  // ms) and gyro start-up (60 ms).
   run_for(drv, rig.clk, static_cast<double>(table * 10 * 5 + 200), 5);
   EXPECT_GE(drv.counters().bad_register, 1u);
   EXPECT_EQ(drv.counters().reconfigures, 1u);
@@ -219,7 +220,7 @@ TEST(Mpu9150, CorruptedRegisterIsCaughtByReverification) {  // I2C-14
   MpuRig rig;
   Mpu9150 drv(rig.bus, Mpu9150Config{}, rig.clk.fn());
   ASSERT_TRUE(drv.start().has_value());
-  run_for(drv, rig.clk, 150);
+  run_for(drv, rig.clk, 200);
   rig.chip.poke(r::reg(r::Register::ACCEL_CONFIG), 3 << 3);  // silently switched to ±16 g
   run_for(drv, rig.clk, 8 * 10 * 5 + 200, 5);
   EXPECT_EQ(drv.counters().reconfigures, 1u);
@@ -230,7 +231,7 @@ TEST(Mpu9150, NackBurstGoesLostBacksOffAndRecovers) {  // I2C-15
   MpuRig rig;
   Mpu9150 drv(rig.bus, Mpu9150Config{}, rig.clk.fn());
   ASSERT_TRUE(drv.start().has_value());
-  run_for(drv, rig.clk, 150);
+  run_for(drv, rig.clk, 200);
   rig.chip.set_unresponsive(true);
   const std::uint64_t tx_before = rig.bus.transactions();
   run_for(drv, rig.clk, 2000, 1);  // 2000 polls
@@ -252,7 +253,7 @@ TEST(Mpu9150, IsolatedTimeoutsAreCountedWithoutLosingTheDevice) {  // I2C-15
   MpuRig rig;
   Mpu9150 drv(rig.bus, Mpu9150Config{}, rig.clk.fn());
   ASSERT_TRUE(drv.start().has_value());
-  run_for(drv, rig.clk, 150);
+  run_for(drv, rig.clk, 200);
   rig.bus.fail_next(2, I2cError::timeout, ETIMEDOUT);
   const auto samples = run_for(drv, rig.clk, 100);
   EXPECT_EQ(drv.counters().timeout, 2u);
@@ -265,7 +266,7 @@ TEST(Mpu9150, BusErrorsOtherThanNackAndTimeoutHaveTheirOwnCounter) {  // I2C-15
   MpuRig rig;
   Mpu9150 drv(rig.bus, Mpu9150Config{}, rig.clk.fn());
   ASSERT_TRUE(drv.start().has_value());
-  run_for(drv, rig.clk, 150);
+  run_for(drv, rig.clk, 200);
   rig.bus.fail_next(1, I2cError::arbitration_lost, EAGAIN);
   run_for(drv, rig.clk, 10);
   EXPECT_EQ(drv.counters().bus_error, 1u);
@@ -304,7 +305,7 @@ TEST(FakeMpu9150, NoiseHookRunsOncePerLatchedSample) {  // fake: bench noise inj
   });
   Mpu9150 drv(rig.bus, Mpu9150Config{}, rig.clk.fn());
   ASSERT_TRUE(drv.start().has_value());
-  run_for(drv, rig.clk, 150);
+  run_for(drv, rig.clk, 200);
   const auto samples = run_for(drv, rig.clk, 100);
   ASSERT_FALSE(samples.empty());
   EXPECT_NEAR(samples.back().accel_mps2[0], 0.5, kG / 8192.0);

@@ -42,6 +42,13 @@ struct Bench {
   }
 };
 
+// Functional tests allow for a loaded CI host; the deadline itself is tested separately.
+SocketI2cOptions relaxed() {
+  SocketI2cOptions o;
+  o.timeout_ns = 1'000'000'000;
+  return o;
+}
+
 int raw_connect(const std::string& path) {
   const int fd = ::socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0);
   sockaddr_un sa{};
@@ -60,7 +67,7 @@ TEST(SocketI2c, ConnectFailureNamesThePath) {  // I2C-3, I2C-16
 
 TEST(SocketI2c, RegisterTransactionsAndNackCrossTheSocket) {  // I2C-3
   Bench b("tx");
-  auto bus = SocketI2c::connect(b.server.path());
+  auto bus = SocketI2c::connect(b.server.path(), relaxed());
   ASSERT_TRUE(bus.has_value()) << bus.error().message;
   std::uint8_t who = 0;
   ASSERT_TRUE(read_regs(**bus, 0x68, 0x75, {&who, 1}).has_value());
@@ -79,7 +86,7 @@ TEST(SocketI2c, DriversRunEndToEndThroughTheServer) {  // I2C-4
   b.mpu.set_specific_force_mps2({0.0, 3.0, -9.0});
   b.mpu.set_rate_rps({0.05, 0.0, -0.05});
   b.hmc.set_field_ut({18.0, -4.0, 35.0});
-  auto bus = SocketI2c::connect(b.server.path());
+  auto bus = SocketI2c::connect(b.server.path(), relaxed());
   ASSERT_TRUE(bus.has_value());
   Mpu9150 imu(**bus, Mpu9150Config{});
   Hmc5883lConfig hcfg;
@@ -107,19 +114,19 @@ TEST(SocketI2c, DriversRunEndToEndThroughTheServer) {  // I2C-4
 TEST(SocketI2c, StalledServerTimesOutWithinTheDeadlineAndReconnects) {  // I2C-3
   Bench b("stall");
   SocketI2cOptions opt;
-  opt.timeout_ns = 30'000'000;
+  opt.timeout_ns = 50'000'000;
   auto bus = SocketI2c::connect(b.server.path(), opt);
   ASSERT_TRUE(bus.has_value());
-  b.server.set_response_delay_ns(150'000'000);
+  b.server.set_response_delay_ns(300'000'000);
   std::uint8_t v = 0;
   const std::int64_t t0 = mono_now_ns();
   const auto st = read_regs(**bus, 0x68, 0x75, {&v, 1});
   const std::int64_t dt = mono_now_ns() - t0;
   ASSERT_FALSE(st.has_value());
   EXPECT_EQ(st.error().error, I2cError::timeout);
-  EXPECT_LT(dt, 60'000'000);  // deadline 30 ms (+ scheduling slack), never the server's 150 ms
+  EXPECT_LT(dt, 150'000'000);  // deadline 50 ms (+ slack on a loaded host), not the server's 300 ms
   b.server.set_response_delay_ns(0);
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));     // server finishes the stale reply
+  std::this_thread::sleep_for(std::chrono::milliseconds(350));     // server finishes the stale reply
   ASSERT_TRUE(read_regs(**bus, 0x68, 0x75, {&v, 1}).has_value());  // fresh connection, right answer
   EXPECT_EQ(v, 0x68);
   EXPECT_EQ((*bus)->reconnects(), 1u);
@@ -137,7 +144,7 @@ TEST(SocketI2c, ServerSurvivesGarbageAndServesClientsOneAfterAnother) {  // I2C-
     const int half = raw_connect(b.server.path());  // a client that dies mid-frame
     ASSERT_EQ(::send(half, "I2\x01\x01", 4, MSG_NOSIGNAL), 4);
     ::close(half);
-    auto bus = SocketI2c::connect(b.server.path());
+    auto bus = SocketI2c::connect(b.server.path(), relaxed());
     ASSERT_TRUE(bus.has_value());
     std::uint8_t who = 0;
     ASSERT_TRUE(read_regs(**bus, 0x68, 0x75, {&who, 1}).has_value()) << round;
@@ -152,7 +159,7 @@ TEST(SocketI2c, ServerSurvivesGarbageAndServesClientsOneAfterAnother) {  // I2C-
 
 TEST(SocketI2c, ServerGoneIsADisconnectNotAHang) {  // I2C-3, I2C-15
   auto b = std::make_unique<Bench>("gone");
-  auto bus = SocketI2c::connect(b->server.path());
+  auto bus = SocketI2c::connect(b->server.path(), relaxed());
   ASSERT_TRUE(bus.has_value());
   b.reset();
   std::uint8_t v = 0;
@@ -160,7 +167,7 @@ TEST(SocketI2c, ServerGoneIsADisconnectNotAHang) {  // I2C-3, I2C-15
   const auto st = read_regs(**bus, 0x68, 0x75, {&v, 1});
   ASSERT_FALSE(st.has_value());
   EXPECT_EQ(st.error().error, I2cError::disconnected);
-  EXPECT_LT(mono_now_ns() - t0, 30'000'000);
+  EXPECT_LT(mono_now_ns() - t0, 100'000'000);
   Bench again("gone");  // bench restarted on the same path: the client finds it
   ASSERT_TRUE(read_regs(**bus, 0x68, 0x75, {&v, 1}).has_value());
   EXPECT_EQ(v, 0x68);

@@ -220,7 +220,7 @@ void Mpu9150::step_configure(std::int64_t now) {
   consecutive_failures_ = 0;
   reads_since_verify_ = 0;
   backoff_.reset();
-  next_action_ns_ = 0;
+  next_action_ns_ = now + kGyroStartupNs;  // the table woke the chip: let the gyro settle
 }
 
 std::optional<ImuSample> Mpu9150::step_running(std::int64_t now) {

@@ -75,5 +75,8 @@ inline constexpr double kTempOffsetDegC = 36.53;
 
 // Register reset (DEVICE_RESET) settling time: INV_MPU6050_POWER_UP_TIME = 100 ms (HARDWARE.md §2.3).
 inline constexpr std::int64_t kResetWaitNs = 100'000'000;
+// Gyro start-up after leaving sleep: 60 ms (kernel inv_mpu6050 header, HARDWARE.md §2.3); samples
+// before that are not handed out.
+inline constexpr std::int64_t kGyroStartupNs = 60'000'000;
 
 }  // namespace pointing::drivers::i2c::mpu9150

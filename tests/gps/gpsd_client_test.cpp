@@ -22,6 +22,7 @@
 
 #include "drivers/gps/gpsd_client.hpp"
 #include "drivers/gps/nmea_parser.hpp"
+#include "drivers/gps/serial_gps_source.hpp"
 #include "tests/gps/capture_util.hpp"
 
 extern char** environ;
@@ -128,6 +129,16 @@ TEST(GpsdClient, RefusedConnectionIsRetried) {
   ASSERT_TRUE(run_until(
       io, [&] { return client.status().open_failures >= 3; }, 3000ms));
   EXPECT_EQ(client.status().connects, 0u);
+}
+
+TEST(GpsSourceFactory, ConfigPicksTheSource) {
+  asio::io_context io;
+  GpsConfig cfg;
+  EXPECT_EQ(cfg.serial.baud, 4800u) << "SiRF StarIII default (HARDWARE.md §8.1)";
+  EXPECT_EQ(cfg.gpsd.port, 2947);
+  EXPECT_NE(dynamic_cast<SerialGpsSource*>(make_gps_source(io, cfg, nullptr).get()), nullptr);
+  cfg.kind = GpsSourceKind::gpsd;
+  EXPECT_NE(dynamic_cast<GpsdClient*>(make_gps_source(io, cfg, nullptr).get()), nullptr);
 }
 
 // --- real gpsd via gpsfake -------------------------------------------------------------------

@@ -136,6 +136,23 @@ TEST_F(SerialSource, ReopensWithBackoffWhenTheDeviceVanishes) {
   EXPECT_EQ(source_.status().state, LinkState::stopped);
 }
 
+TEST(SerialSourceSilent, SilentPortIsReopened) {
+  // A receiver that stops talking while its port stays open (a wedged USB adapter).
+  FakeGpsPty fake;
+  boost::asio::io_context io;
+  SerialGpsSource src(io,
+                      SerialGpsConfig{.device = fake.slave_path(),
+                                      .baud = 4800,
+                                      .parser = {},
+                                      .backoff = {.initial = 10ms, .max = 40ms},
+                                      .silence_timeout = 100ms},
+                      nullptr);
+  src.start();
+  ASSERT_TRUE(run_until(io, [&] { return src.status().silence_timeouts >= 2; }));
+  EXPECT_GE(src.status().connects, 2u) << "reopened after each silence";
+  EXPECT_EQ(src.status().disconnects, 0u);
+}
+
 TEST(SerialSourceMissing, MissingDeviceIsRetriedNotFatal) {
   boost::asio::io_context io;
   SerialGpsSource src(io,

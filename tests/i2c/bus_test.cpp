@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cerrno>
+#include <random>
 
 #include "drivers/i2c/errno_map.hpp"
 #include "drivers/i2c/linux_i2c_dev.hpp"
@@ -101,6 +102,32 @@ TEST(SocketProtocol, GarbageAndOversizeAreRejected) {  // I2C-3
   r2[2] = 1;
   r2[3] = 200;
   EXPECT_EQ(wire::parse_response(r2, resp, used), wire::Parse::bad);
+}
+
+TEST(SocketProtocol, ArbitraryBytesNeverOverrunOrCrash) {  // I2C-3
+  std::mt19937 rng(4);  // fixed seed: reproducible
+  wire::Request req;
+  wire::Response resp;
+  for (int i = 0; i < 20000; ++i) {
+    std::vector<std::uint8_t> buf(rng() % 300);
+    for (auto& b : buf) b = static_cast<std::uint8_t>(rng());
+    if (i % 2 == 0 && buf.size() >= 4) {  // half the cases start with a valid prefix
+      buf[0] = 'I';
+      buf[1] = '2';
+      buf[2] = 1;
+      buf[3] = 1;
+    }
+    std::size_t used = 0;
+    if (wire::parse_request(buf, req, used) == wire::Parse::ok) {
+      ASSERT_LE(used, buf.size());
+      ASSERT_EQ(used, wire::kRequestHeaderBytes + req.tx.size());
+      ASSERT_LE(req.rx_len, wire::kMaxPayloadBytes);
+    }
+    if (wire::parse_response(buf, resp, used) == wire::Parse::ok) {
+      ASSERT_LE(used, buf.size());
+      ASSERT_EQ(used, wire::kResponseHeaderBytes + resp.rx.size());
+    }
+  }
 }
 
 }  // namespace

@@ -31,6 +31,7 @@ Daemon::Daemon(config::DaemonConfig config)
       queues_(std::make_unique<PipelineQueues>()),
       pipeline_(std::make_unique<Pipeline>(*queues_)),
       rt_loop_(RtLoopSettings{config_.daemon.loop_rate_hz, config_.daemon.rt_priority, config_.daemon.rt_cpu}),
+      devices_(io_, config_.devices, *queues_),
       status_server_(io_, status::StatusServerSettings{config_.daemon.socket_path, config_.daemon.socket_mode,
                                                        config_.daemon.max_clients, 4096,
                                                        config_.daemon.client_idle_timeout_s}) {}
@@ -102,6 +103,7 @@ nlohmann::json Daemon::status_json() {
                              {"dropped_flood", c.dropped_flood}, {"dropped_slow_reader", c.dropped_slow_reader},
                              {"clients", c.clients}};
   j["faults"] = faults;
+  j["devices"] = devices_.status();
   j["samples"] = have ? json{{"imu", s.imu_samples}, {"mag", s.mag_samples}, {"gps", s.gps_fixes},
                              {"servo", s.servo_states}, {"operator_commands", s.operator_commands}}
                       : json();
@@ -160,8 +162,7 @@ void Daemon::begin_shutdown(const char* why) {
   shutting_down_ = true;
   spdlog::info("{}: stopping", why);
   notifier_.send("STOPPING=1");
-  rt_loop_.stop();  // at most one period
-  // Safe stop of the actuators and the logger flush come here as those layers land.
+  rt_loop_.stop();  // at most one period; the actuators are made safe once the io_context stops
   status_server_.stop();
   watchdog_timer_.cancel();
   status_line_timer_.cancel();
@@ -209,6 +210,7 @@ int Daemon::run() {
     if (!memory_lock_refusal_.empty()) spdlog::warn("{}", memory_lock_refusal_);
   }
   register_commands();
+  const auto device_problems = devices_.start();  // each already logged, naming device, bus, address
   if (auto r = status_server_.start(); !r) {
     spdlog::error("{}", r.error());
     return 1;
@@ -223,14 +225,16 @@ int Daemon::run() {
   } else {
     spdlog::info("RT loop at {} Hz, SCHED_FIFO priority {}", config_.daemon.loop_rate_hz, config_.daemon.rt_priority);
   }
-  notifier_.send(fmt::format("READY=1\nSTATUS=running, RT loop at {} Hz{}", config_.daemon.loop_rate_hz,
-                             rt_loop_.realtime() ? "" : " (NOT real-time)"));
+  notifier_.send(fmt::format("READY=1\nSTATUS=running, RT loop at {} Hz{}{}", config_.daemon.loop_rate_hz,
+                             rt_loop_.realtime() ? "" : " (NOT real-time)",
+                             device_problems.empty() ? "" : fmt::format(", {} device(s) missing", device_problems.size())));
   last_heartbeat_ = rt_loop_.heartbeat();
   arm_watchdog();
   arm_status_line();
   spdlog::info("status socket {}", status_server_.path());
   io_.run();
   rt_loop_.stop();
+  for (const auto& problem : devices_.safe_stop()) spdlog::error("safe stop: {}", problem);
   spdlog::info("stopped");
   return exit_code_;
 }

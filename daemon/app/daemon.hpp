@@ -8,6 +8,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
+#include "daemon/app/devices.hpp"
 #include "daemon/app/pipeline.hpp"
 #include "daemon/app/rt_loop.hpp"
 #include "daemon/app/sd_notify.hpp"
@@ -40,6 +41,7 @@ class Daemon {
   std::unique_ptr<PipelineQueues> queues_;
   std::unique_ptr<Pipeline> pipeline_;
   RtLoop rt_loop_;
+  Devices devices_;
   status::StatusServer status_server_;
   std::int64_t start_mono_ns_ = 0;
   std::uint64_t last_heartbeat_ = 0;

@@ -1,3 +1,4 @@
-# pointing_config: the TOML file → typed, validated structs.
-add_library(pointing_config config_reader.cpp load_config.cpp)
-target_link_libraries(pointing_config PUBLIC pointing_common PRIVATE PkgConfig::TOMLPP fmt::fmt)
+# pointing_config: the TOML file → typed, validated structs (the modules' own config structs).
+add_library(pointing_config config_reader.cpp load_config.cpp device_sections.cpp)
+target_link_libraries(pointing_config PUBLIC pointing_common pointing_i2c pointing_servo pointing_gps pointing_gpio
+                                      PRIVATE PkgConfig::TOMLPP fmt::fmt)

@@ -6,6 +6,15 @@
 #include <string>
 #include <vector>
 
+#include "drivers/gpio/line.hpp"
+#include "drivers/gps/gps_config.hpp"
+#include "drivers/i2c/ak8975/ak8975.hpp"
+#include "drivers/i2c/hmc5883l/hmc5883l.hpp"
+#include "drivers/i2c/mpu9150/mpu9150.hpp"
+#include "drivers/servo/dynamixel/bus.hpp"
+#include "drivers/servo/dynamixel/mx28.hpp"
+#include "drivers/servo/pwm/pwm_servo.hpp"
+
 namespace pointing::config {
 
 enum class Algorithms { ours, paper };
@@ -25,9 +34,34 @@ struct DaemonSettings {
   double shutdown_timeout_s = 1.0;
 };
 
+struct DevicesConfig {
+  std::string i2c_transport = "i2c-dev";  // "i2c-dev" (the Pi) or "socket" (the bench's fake chips)
+  std::string i2c_path = "/dev/i2c-1";
+  bool imu_enabled = true;
+  drivers::i2c::Mpu9150Config mpu9150;
+  bool ak8975_enabled = false;  // the paper found it unreliable on the moving inner frame
+  drivers::i2c::Ak8975Config ak8975;
+  bool hmc5883l_enabled = true;
+  drivers::i2c::Hmc5883lConfig hmc5883l;
+  bool azimuth_enabled = true;
+  drivers::dynamixel::BusConfig dynamixel_bus;
+  drivers::dynamixel::Mx28Config mx28;
+  std::optional<drivers::gpio::LineConfig> dynamixel_direction_line;
+  double servo_cycle_hz = 200.0;          // command + state read cycles per second
+  double command_timeout_s = 0.1;         // no fresh command for this long: stop the azimuth
+  bool elevation_enabled = true;
+  drivers::pwm::PwmServoConfig pwm_servo;
+  bool gps_enabled = true;
+  drivers::gps::GpsConfig gps;
+  std::optional<drivers::gpio::LineConfig> status_led_line;
+  std::optional<drivers::gpio::LineConfig> inhibit_input_line;  // active = actuators inhibited
+  double io_tick_hz = 1000.0;
+};
+
 struct DaemonConfig {
   std::string source_file;
   DaemonSettings daemon;
+  DevicesConfig devices;
 };
 
 }  // namespace pointing::config

@@ -3,11 +3,11 @@
 #include <fmt/format.h>
 
 #include "daemon/config/config_reader.hpp"
+#include "daemon/config/sections.hpp"
 
 namespace pointing::config {
-namespace {
 
-void read_daemon(Section s, DaemonSettings& d) {
+void read_daemon_section(Section s, DaemonSettings& d) {
   d.loop_rate_hz = s.number("loop_rate_hz", d.loop_rate_hz, 10.0, 2000.0);
   d.rt_priority = static_cast<int>(s.integer("rt_priority", d.rt_priority, 1, 99));
   d.rt_cpu = static_cast<int>(s.integer("rt_cpu", d.rt_cpu, -1, 1023));
@@ -34,8 +34,6 @@ void read_daemon(Section s, DaemonSettings& d) {
   s.finish();
 }
 
-}  // namespace
-
 Result<DaemonConfig, std::string> load_config(const std::string& path) {
   return load_config(std::vector<std::string>{path});
 }
@@ -46,7 +44,8 @@ Result<DaemonConfig, std::string> load_config(const std::vector<std::string>& pa
   for (const auto& p : paths) cfg.source_file += (cfg.source_file.empty() ? "" : " + ") + p;
   if (doc.errors().empty()) {
     Section root = doc.root();
-    read_daemon(root.table("daemon"), cfg.daemon);
+    read_daemon_section(root.table("daemon"), cfg.daemon);
+    read_device_sections(root, cfg.devices);
     root.finish();
   }
   if (!doc.errors().empty()) return Unexpected{doc.errors().joined()};

@@ -159,6 +159,22 @@ TEST(Daemon, ReadyAndWatchdogArriveOnNotifySocket) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(Daemon, MissingDevicesAreNamedAndTheDaemonRunsOn) {
+  DaemonProcess d("", "[i2c]\npath = \"/dev/i2c-77\"\n[azimuth_servo]\nport = \"/dev/ttyNOPE9\"\n"
+                      "[elevation_servo]\npwm_root = \"/tmp/no-such-pwm-root\"\n[gps]\ndevice = \"/dev/ttyNOGPS\"\n");
+  ASSERT_TRUE(d.wait_ready(2000ms)) << d.stderr_text();
+  auto dev = d.status()["devices"];
+  EXPECT_THAT(dev["i2c"]["error"].get<std::string>(), HasSubstr("/dev/i2c-77"));
+  EXPECT_THAT(dev["azimuth"]["error"].get<std::string>(), HasSubstr("/dev/ttyNOPE9"));
+  EXPECT_THAT(dev["elevation"]["error"].get<std::string>(), HasSubstr("/tmp/no-such-pwm-root"));
+  EXPECT_NE(dev["gps_link"]["state"], "connected");
+  EXPECT_THAT(d.stderr_text(), HasSubstr("I2C bus /dev/i2c-77 unavailable"));
+  EXPECT_EQ(d.status()["ok"], true);
+  auto rc = d.signal_and_wait(SIGTERM, 1000ms);
+  ASSERT_TRUE(rc);
+  EXPECT_EQ(*rc, 0);
+}
+
 TEST(Daemon, BadConfigExitsOneNamingTheKey) {
   DaemonProcess d("loop_rate_hz = \"quick\"\n");
   auto rc = d.wait_exit(2000ms);

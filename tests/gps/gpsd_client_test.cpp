@@ -9,6 +9,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <functional>
@@ -161,7 +162,7 @@ class GpsfakeProcess {
   GpsfakeProcess(const std::string& log, std::uint16_t port) {
     const std::string p = std::to_string(port);
     std::vector<std::string> args = {"timeout", "-k", "2",    "25", "gpsfake", "-1", "-q",
-                                     "-n",      "-c", "0.05", "-P", p,         log};
+                                     "-n",      "-c", "0.02", "-P", p,         log};
     std::vector<char*> argv;
     for (auto& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);
@@ -189,11 +190,13 @@ class GpsfakeProcess {
   pid_t pid_ = -1;
 };
 
-TEST(GpsdViaGpsfake, GpsdAndOurParserAgreeOnASirfCapture) {
+class GpsdViaGpsfake : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(GpsdViaGpsfake, GpsdAndOurParserAgree) {
   if (!have_program("gpsfake") || !have_program("gpsd") || !have_program("timeout")) {
     GTEST_SKIP() << "gpsfake/gpsd not installed (Debian: apt-get install gpsd gpsd-clients)";
   }
-  const std::string log = test::data_dir() + "et-332.log";  // SiRF StarIII (Globalsat ET-332)
+  const std::string log = test::data_dir() + GetParam() + ".log";
   ASSERT_FALSE(test::read_file(log).empty());
 
   // Our parser on the same capture: every fix, keyed by time of day.
@@ -213,7 +216,7 @@ TEST(GpsdViaGpsfake, GpsdAndOurParserAgreeOnASirfCapture) {
     if (f.position_valid && f.utc_valid) theirs.push_back(f);
   });
   client.start();
-  // et-332 holds 26 cycles; gpsfake -c 0.05 plays them in ~2 s once gpsd is up.
+  // The captures hold 26-30 cycles; gpsfake -c 0.02 plays a sentence every 20 ms.
   run_until(
       io, [&] { return theirs.size() >= 20; }, 20000ms);
   client.stop();
@@ -237,8 +240,17 @@ TEST(GpsdViaGpsfake, GpsdAndOurParserAgreeOnASirfCapture) {
     }
     ++matched;
   }
-  std::printf("gpsfake: gpsd gave %zu fixes, all matched our parser (%d)\n", theirs.size(), matched);
+  std::printf("gpsfake %s: gpsd gave %zu fixes, all matched our parser (%d)\n", GetParam(), theirs.size(),
+              matched);
 }
+
+// et-332: SiRF StarIII (Globalsat ET-332); mt3339: Adafruit Ultimate GPS HAT (85-char GGA).
+INSTANTIATE_TEST_SUITE_P(Captures, GpsdViaGpsfake, ::testing::Values("et-332", "mt3339"),
+                         [](const auto& param_info) {
+                           std::string n = param_info.param;
+                           for (char& c : n) c = std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
+                           return n;
+                         });
 
 }  // namespace
 }  // namespace pointing::drivers::gps

@@ -5,6 +5,7 @@
 // fix/no fix, 2D/3D, lat/lon, altMSL/altHAE and time.
 #include <gtest/gtest.h>
 
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <random>

@@ -281,6 +281,11 @@ TEST(Mx28P1, TorqueOffCommandAndReenable) {
   EXPECT_FALSE(rig.fake.commanded().torque_on);
   ASSERT_TRUE(rig.servo->command_sync(velocity(0.2)));
   EXPECT_TRUE(rig.fake.commanded().torque_on);
+  // Goal written before torque is re-enabled.
+  const auto seen = rig.fake.instructions_seen();
+  ASSERT_GE(seen.size(), 2U);
+  EXPECT_EQ(seen[seen.size() - 2][2], 32);  // Moving Speed
+  EXPECT_EQ(seen.back()[2], 24);            // Torque Enable
 }
 
 // SRV-16: a servo that reset (RAM back to defaults) is detected by the rolling check and

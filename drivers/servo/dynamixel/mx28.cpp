@@ -542,10 +542,11 @@ void Mx28::async_command(const AzServoCommand& cmd, DoneHandler done) {
                            ? mx28::encode_p1_wheel_speed(horn_rpm)
                            : mx28::encode_p2_velocity(horn_rpm, config_.velocity_limit_units);
       counters_.clamped_commands += enc.clamped ? 1 : 0;
+      // Goal first, torque after: a servo re-enabled never runs on a stale goal.
+      list[n++] = {protocol() == Protocol::v1 ? p1::moving_speed : p2::goal_velocity, enc.value};
       if (!torque_on_) {
         list[n++] = {torque_item(), 1};
       }
-      list[n++] = {protocol() == Protocol::v1 ? p1::moving_speed : p2::goal_velocity, enc.value};
       break;
     }
     case AzCommandMode::position: {
@@ -566,11 +567,11 @@ void Mx28::async_command(const AzServoCommand& cmd, DoneHandler done) {
         ++counters_.clamped_commands;
         raw = std::clamp(raw, lo, hi);
       }
+      const mx28::Item goal = protocol() == Protocol::v1 ? p1::goal_position : p2::goal_position;
+      list[n++] = {goal, to_register(raw, goal.size)};
       if (!torque_on_) {
         list[n++] = {torque_item(), 1};
       }
-      const mx28::Item goal = protocol() == Protocol::v1 ? p1::goal_position : p2::goal_position;
-      list[n++] = {goal, to_register(raw, goal.size)};
       break;
     }
   }

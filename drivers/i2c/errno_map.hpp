@@ -12,4 +12,13 @@ I2cError classify_errno(int sys_errno) noexcept;
 // NACK is retried too: a chip busy with an internal operation can miss one address phase.
 bool is_transient(I2cError e) noexcept;
 
+// Runs attempt() once, then again up to `retries` times while it fails with a transient class.
+// The bound keeps a dead bus from stalling the I/O thread (issue 4 item 8).
+template <typename Attempt>
+I2cStatus with_retries(int retries, Attempt&& attempt) {
+  I2cStatus st = attempt();
+  for (int i = 0; !st && i < retries && is_transient(st.error().error); ++i) st = attempt();
+  return st;
+}
+
 }  // namespace pointing::drivers::i2c

@@ -74,11 +74,7 @@ I2cStatus LinuxI2cDev::write_read(std::uint8_t addr7, std::span<const std::uint8
       (tx.empty() && rx.empty())) {
     return i2c_fail(I2cError::bad_length, EINVAL);
   }
-  I2cStatus st = transfer_once(addr7, tx, rx);
-  for (int attempt = 0; !st && attempt < options_.retries && is_transient(st.error().error); ++attempt) {
-    st = transfer_once(addr7, tx, rx);
-  }
-  return st;
+  return with_retries(options_.retries, [&] { return transfer_once(addr7, tx, rx); });
 }
 
 }  // namespace pointing::drivers::i2c

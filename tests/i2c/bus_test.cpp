@@ -35,6 +35,28 @@ TEST(ErrnoMap, PiNackAndKernelFaultCodesMapToClasses) {  // I2C-2
   EXPECT_STREQ(to_string(I2cError::nack), "NACK");
 }
 
+TEST(ErrnoMap, RetriesAreBoundedAndOnlyForTransientClasses) {  // I2C-2
+  int calls = 0;
+  auto always = [&](I2cError e) {
+    return [&calls, e] {
+      ++calls;
+      return i2c_fail(e, 0);
+    };
+  };
+  EXPECT_EQ(with_retries(2, always(I2cError::nack)).error().error, I2cError::nack);
+  EXPECT_EQ(calls, 3);  // first try + 2 retries
+  calls = 0;
+  EXPECT_FALSE(with_retries(2, always(I2cError::bad_length)).has_value());
+  EXPECT_EQ(calls, 1);  // not transient: no retry
+  calls = 0;
+  const auto second_ok = with_retries(3, [&]() -> I2cStatus {
+    if (++calls == 1) return i2c_fail(I2cError::timeout, ETIMEDOUT);
+    return {};
+  });
+  EXPECT_TRUE(second_ok.has_value());
+  EXPECT_EQ(calls, 2);
+}
+
 TEST(LinuxI2cDev, MissingAdapterIsAClearStartUpError) {  // I2C-2, I2C-16
   const auto r = LinuxI2cDev::open("/dev/i2c-97");
   ASSERT_FALSE(r.has_value());
@@ -105,7 +127,7 @@ TEST(SocketProtocol, GarbageAndOversizeAreRejected) {  // I2C-3
 }
 
 TEST(SocketProtocol, ArbitraryBytesNeverOverrunOrCrash) {  // I2C-3
-  std::mt19937 rng(4);  // fixed seed: reproducible
+  std::mt19937 rng(4);                                     // fixed seed: reproducible
   wire::Request req;
   wire::Response resp;
   for (int i = 0; i < 20000; ++i) {

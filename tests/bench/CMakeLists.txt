@@ -14,3 +14,11 @@ add_subdirectory(report)
 pointing_add_test(NAME bench_metrics_tests SOURCES tests/metrics_test.cpp LIBS pointing_bench_report)
 pointing_add_test(NAME bench_world_tests SOURCES tests/world_test.cpp tests/sensor_noise_test.cpp
                   LIBS pointing_bench_world pointing_bench_report)
+add_subdirectory(host)
+
+# A stand-in process for the harness test only (never the daemon; see tests/standin_daemon.cpp).
+add_executable(bench_standin_daemon tests/standin_daemon.cpp)
+target_link_libraries(bench_standin_daemon PRIVATE pointing_options)
+pointing_add_test(NAME bench_harness_tests SOURCES tests/harness_test.cpp LIBS nlohmann_json::nlohmann_json
+                  TIMEOUT 120)
+add_dependencies(bench_harness_tests pointing-bench bench_standin_daemon)

@@ -6,11 +6,11 @@ namespace pointing::bench {
 namespace {
 
 template <typename T>
-nlohmann::json opt(const std::optional<T>& v) {
-  return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
+nlohmann::ordered_json opt(const std::optional<T>& v) {
+  return v ? nlohmann::ordered_json(*v) : nlohmann::ordered_json(nullptr);
 }
 
-std::string cell(const nlohmann::json& v) {
+std::string cell(const nlohmann::ordered_json& v) {
   if (v.is_null()) return "—";
   if (v.is_number_integer()) return fmt::format("{}", v.get<long long>());
   if (v.is_number()) return fmt::format("{:.4g}", v.get<double>());
@@ -41,25 +41,25 @@ bool is_traffic_counter(const std::string& key) {
 
 }  // namespace
 
-nlohmann::json side_json(const SideReport& s) {
+nlohmann::ordered_json side_json(const SideReport& s) {
   const PointingMetrics& p = s.pointing;
-  return nlohmann::json{{"accuracy_rms_deg", opt(p.accuracy_rms_deg)},
-                        {"accuracy_p95_deg", opt(p.accuracy_p95_deg)},
-                        {"accuracy_max_deg", opt(p.accuracy_max_deg)},
-                        {"stability_rms_deg", opt(p.stability_rms_deg)},
-                        {"within_0p5_frac", opt(p.within_0p5_frac)},
-                        {"within_fov_frac", opt(p.within_fov_frac)},
-                        {"acquire_s", opt(p.acquire_s)},
-                        {"fov_loss_max_s", opt(p.fov_loss_max_s)},
-                        {"loop_period_p99_us", opt(s.loop_period_p99_us)},
-                        {"latency_p99_us", opt(s.latency_p99_us)},
-                        {"cpu_s", opt(s.cpu_s)},
-                        {"peak_rss_mb", opt(s.peak_rss_mb)},
-                        {"faults", opt(s.faults)}};
+  return nlohmann::ordered_json{{"accuracy_rms_deg", opt(p.accuracy_rms_deg)},
+                                {"accuracy_p95_deg", opt(p.accuracy_p95_deg)},
+                                {"accuracy_max_deg", opt(p.accuracy_max_deg)},
+                                {"stability_rms_deg", opt(p.stability_rms_deg)},
+                                {"within_0p5_frac", opt(p.within_0p5_frac)},
+                                {"within_fov_frac", opt(p.within_fov_frac)},
+                                {"acquire_s", opt(p.acquire_s)},
+                                {"fov_loss_max_s", opt(p.fov_loss_max_s)},
+                                {"loop_period_p99_us", opt(s.loop_period_p99_us)},
+                                {"latency_p99_us", opt(s.latency_p99_us)},
+                                {"cpu_s", opt(s.cpu_s)},
+                                {"peak_rss_mb", opt(s.peak_rss_mb)},
+                                {"faults", opt(s.faults)}};
 }
 
-nlohmann::json run_json(const RunReport& run) {
-  nlohmann::json j{{"scenario", run.scenario}, {"seed", run.seed}, {"duration_s", run.duration_s}};
+nlohmann::ordered_json run_json(const RunReport& run) {
+  nlohmann::ordered_json j{{"scenario", run.scenario}, {"seed", run.seed}, {"duration_s", run.duration_s}};
   for (const SideReport& s : run.sides) j[s.algorithms] = side_json(s);
   return j;
 }
@@ -68,7 +68,7 @@ std::string run_table(const RunReport& run) {
   std::string out =
       fmt::format("scenario {}  seed {}  duration {:.0f} s\n", run.scenario, run.seed, run.duration_s);
   out += fmt::format("{:<22}", "metric");
-  std::vector<nlohmann::json> cols;
+  std::vector<nlohmann::ordered_json> cols;
   for (const SideReport& s : run.sides) {
     out += fmt::format("{:>14}", s.algorithms);
     cols.push_back(side_json(s));

@@ -34,9 +34,9 @@ struct RunReport {
 };
 
 // The per-side object: accuracy_rms_deg ... faults (null where not measured).
-nlohmann::json side_json(const SideReport& side);
+nlohmann::ordered_json side_json(const SideReport& side);
 // {"scenario","seed","duration_s","ours":{…},"paper":{…}}.
-nlohmann::json run_json(const RunReport& run);
+nlohmann::ordered_json run_json(const RunReport& run);
 // Fixed-width table, one row per metric, one column per side.
 std::string run_table(const RunReport& run);
 

@@ -112,7 +112,7 @@ TEST(Report, JsonHasEveryIssueKeyAndNulls) {
   SideReport paper;
   paper.algorithms = "paper";
   run.sides.push_back(paper);
-  const nlohmann::json j = run_json(run);
+  const auto j = run_json(run);
   for (const char* k : {"accuracy_rms_deg", "accuracy_p95_deg", "accuracy_max_deg", "stability_rms_deg",
                         "within_0p5_frac", "within_fov_frac", "acquire_s", "fov_loss_max_s",
                         "loop_period_p99_us", "latency_p99_us", "cpu_s", "peak_rss_mb", "faults"}) {

@@ -71,6 +71,7 @@ class World {
   // Gimbal actuators (the host translates the fakes' commanded registers into these).
   models::Mx28Model& azimuth_servo() { return mx28_; }
   models::PwmServoModel& elevation_servo() { return pwm_; }
+  const models::Mx28Model& azimuth_servo_const() const { return mx28_; }
 
   void step();
   const Truth& truth() const { return truth_; }

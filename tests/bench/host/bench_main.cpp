@@ -1,0 +1,157 @@
+// pointing-bench: flies the real pointingd against the simulated payload through fake devices and
+// prints the report (issue 6; tests/bench/README.md).
+//
+// usage: pointing-bench [--scenario NAME[,NAME...]] [--duration S] [--seed N] [--out DIR]
+//                       [--sides ours,paper] [--daemon PATH] [--config FILE]... [--dxl-protocol 1|2]
+//                       [--no-plots] [--fault T:NAME]...
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "tests/bench/host/bench_run.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace pointing::bench;
+
+std::vector<std::string> split(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream ss(s);
+  for (std::string item; std::getline(ss, item, ',');) {
+    if (!item.empty()) out.push_back(item);
+  }
+  return out;
+}
+
+fs::path self_dir() {
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  return ec ? fs::current_path() : exe.parent_path();
+}
+
+int usage() {
+  std::fprintf(
+      stderr,
+      "usage: pointing-bench [--scenario NAME[,NAME...]] [--duration S] [--seed N] [--out DIR]\n"
+      "                      [--sides ours,paper] [--daemon PATH] [--config FILE]...\n"
+      "                      [--dxl-protocol 1|2] [--no-plots] [--fault T:NAME]...\n"
+      "faults: imu_silent imu_back imu_brownout hmc_silent hmc_back dxl_silent dxl_back\n"
+      "        dxl_power_cycle gps_hangup gps_back\n"
+      "scenarios: ground ground-moon ground-sirius ground-jupiter float turbulent tethered acquire\n");
+  return 2;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<std::string> scenarios{"float", "turbulent"};
+  double duration_s = 0.0;
+  std::uint64_t seed = 1;
+  fs::path out = "bench-out";
+  std::vector<std::string> sides{"ours", "paper"};
+  std::string daemon = (self_dir() / "pointingd").string();
+  std::vector<std::string> configs;
+  int dxl_protocol = 2;
+  bool plots = true;
+  std::vector<std::pair<double, std::string>> faults;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value");
+      return argv[++i];
+    };
+    try {
+      if (a == "--scenario")
+        scenarios = split(value());
+      else if (a == "--duration")
+        duration_s = std::stod(value());
+      else if (a == "--seed")
+        seed = std::stoull(value());
+      else if (a == "--out")
+        out = value();
+      else if (a == "--sides")
+        sides = split(value());
+      else if (a == "--daemon")
+        daemon = value();
+      else if (a == "--config")
+        configs.push_back(fs::absolute(value()).string());
+      else if (a == "--dxl-protocol")
+        dxl_protocol = std::stoi(value());
+      else if (a == "--no-plots")
+        plots = false;
+      else if (a == "--fault") {
+        const std::string v = value();  // T:NAME, e.g. 30:imu_silent
+        const auto colon = v.find(':');
+        if (colon == std::string::npos) throw std::invalid_argument("--fault needs T:NAME");
+        faults.emplace_back(std::stod(v.substr(0, colon)), v.substr(colon + 1));
+      } else
+        return usage();
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "pointing-bench: %s\n", e.what());
+      return usage();
+    }
+  }
+  const fs::path source_dir = POINTING_BENCH_SOURCE_DIR;
+  if (configs.empty()) configs.push_back((source_dir / "config" / "bench.toml").string());
+  out = fs::absolute(out);
+  fs::create_directories(out);
+
+  auto wmm = pointing::sky::WmmModel::load((source_dir / "daemon" / "sky" / "data" / "WMM2025.COF").string());
+  if (!wmm) {
+    std::fprintf(stderr, "pointing-bench: %s\n", wmm.error().c_str());
+    return 1;
+  }
+
+  nlohmann::ordered_json all = nlohmann::ordered_json::array();
+  std::string text;
+  for (const std::string& name : scenarios) {
+    auto sc = make_scenario(name, seed, duration_s);
+    if (!sc) {
+      std::fprintf(stderr, "pointing-bench: %s\n", sc.error().c_str());
+      return 2;
+    }
+    RunReport run{sc->name, seed, sc->duration_s, {}};
+    for (const std::string& side : sides) {
+      SideOptions so;
+      so.scenario = *sc;
+      so.scenario.faults.insert(so.scenario.faults.end(), faults.begin(), faults.end());
+      so.seed = seed;
+      so.algorithms = side;
+      so.out_dir = scenarios.size() > 1 ? out / name / side : out / side;
+      so.daemon_path = daemon;
+      so.config_files = configs;
+      so.dxl_protocol = dxl_protocol;
+      std::fprintf(stderr, "pointing-bench: %s / %s: %.0f s in real time ...\n", name.c_str(), side.c_str(),
+                   sc->duration_s);
+      try {
+        run.sides.push_back(run_side(so, *wmm));
+      } catch (const std::exception& e) {
+        std::fprintf(stderr, "pointing-bench: %s / %s: %s\n", name.c_str(), side.c_str(), e.what());
+        return 1;
+      }
+    }
+    text += run_table(run) + "\n";
+    all.push_back(run_json(run));
+  }
+  const nlohmann::ordered_json report = all.size() == 1 ? all.front() : all;
+  std::ofstream(out / "report.json") << report.dump(2) << "\n";
+  std::ofstream(out / "report.txt") << text;
+  if (plots) {
+    const fs::path script = source_dir / "tests" / "bench" / "plot_report.py";
+    const std::string cmd = fmt::format("python3 '{}' '{}' >'{}' 2>&1", script.string(), out.string(),
+                                        (out / "plots.log").string());
+    if (std::system(cmd.c_str()) != 0) text += "plots: not written (see plots.log)\n";
+  }
+  std::cout << text << report.dump() << std::endl;
+  return 0;
+}

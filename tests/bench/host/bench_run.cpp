@@ -1,0 +1,159 @@
+#include "tests/bench/host/bench_run.hpp"
+
+#include <time.h>
+
+#include <algorithm>
+#include <fstream>
+#include <memory>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "daemon/common/mono_clock.hpp"
+#include "tests/bench/host/daemon_process.hpp"
+#include "tests/bench/host/device_host.hpp"
+#include "tests/bench/world/world.hpp"
+
+namespace pointing::bench {
+namespace {
+
+namespace fs = std::filesystem;
+
+// The daemon needs a moment to open its devices; a run longer than this gives it that grace.
+constexpr double kDaemonStopGraceS = 3.0;
+
+void sleep_until(std::int64_t t_mono_ns) {
+  const timespec ts = ns_to_timespec(t_mono_ns);
+  while (::clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) != 0) {
+  }
+}
+
+}  // namespace
+
+SideReport run_side(const SideOptions& o, const sky::WmmModel& wmm) {
+  SideReport side;
+  side.algorithms = o.algorithms;
+  fs::create_directories(o.out_dir / "logs");
+  fs::create_directories(o.out_dir / "state");
+  const fs::path overlay = o.out_dir / "bench-side.toml";
+  {
+    std::ofstream f(overlay);
+    f << "# Written by pointing-bench for this side of the run.\n[daemon]\nalgorithms = \"" << o.algorithms
+      << "\"\n";
+  }
+
+  DeviceHostOptions ho;
+  ho.out_dir = o.out_dir;
+  ho.dxl_protocol = o.dxl_protocol;
+  ho.seed = o.seed;
+  DeviceHost host(ho);
+  World world(o.scenario, o.seed, wmm, o.world_dt_s);
+
+  std::unique_ptr<DaemonProcess> daemon;
+  const fs::path sock = o.out_dir / "status.sock";
+  if (!o.daemon_path.empty() && fs::exists(o.daemon_path)) {
+    std::vector<std::string> argv{o.daemon_path};
+    for (const std::string& c : o.config_files) {
+      argv.push_back("--config");
+      argv.push_back(c);
+    }
+    argv.insert(argv.end(), {"--config", overlay.string(), "--socket", sock.string(), "--log-dir",
+                             (o.out_dir / "logs").string(), "--state-dir", (o.out_dir / "state").string()});
+    daemon = std::make_unique<DaemonProcess>(argv, o.out_dir.string(), (o.out_dir / "daemon.log").string());
+  } else {
+    side.note = fmt::format("daemon not found ({}): world-only run, the gimbal never moved",
+                            o.daemon_path.empty() ? "none given" : o.daemon_path);
+  }
+
+  std::vector<TruthSample> series;
+  std::ofstream csv(o.out_dir / "truth.csv");
+  csv << "t_s,error_deg,boresight_az_deg,boresight_el_deg,target_az_deg,target_el_deg,base_heading_deg,"
+         "base_pitch_deg,base_roll_deg,az_joint_deg,el_joint_deg\n";
+  nlohmann::json last_status;
+  double max_lag_s = 0.0;
+  const std::int64_t t0 = mono_now_ns();
+  const auto step_ns = static_cast<std::int64_t>(o.world_dt_s * 1e9);
+  const auto steps = static_cast<std::int64_t>(o.scenario.duration_s / o.world_dt_s);
+  std::size_t next_fault = 0;
+  auto faults = o.scenario.faults;
+  std::sort(faults.begin(), faults.end());
+  const std::vector<std::string> known = DeviceHost::fault_names();
+  for (const auto& f : faults) {
+    if (std::find(known.begin(), known.end(), f.second) == known.end()) {
+      throw std::invalid_argument("unknown fault \"" + f.second + "\"");
+    }
+  }
+  double next_record_s = 0.0;
+  double next_status_s = o.status_period_s;
+  for (std::int64_t k = 0; k < steps; ++k) {
+    // Real time: step k happens at t0 + k·dt; a late world catches up without sleeping.
+    const std::int64_t due = t0 + k * step_ns;
+    const std::int64_t now = mono_now_ns();
+    if (now < due) sleep_until(due);
+    max_lag_s = std::max(max_lag_s, static_cast<double>(now - due) * 1e-9);
+    while (next_fault < faults.size() && faults[next_fault].first <= world.truth().t_s) {
+      host.inject_fault(faults[next_fault++].second);
+    }
+    host.actuate(world);
+    world.step();
+    host.feed(world);
+    const Truth& tr = world.truth();
+    if (tr.t_s + 1e-9 >= next_record_s) {
+      next_record_s += o.record_period_s;
+      series.push_back(TruthSample{tr.t_s, tr.error_deg, tr.boresight_ned, tr.target_ned});
+      csv << fmt::format("{:.3f},{:.5f},{:.5f},{:.5f},{:.5f},{:.5f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f}\n",
+                         tr.t_s, tr.error_deg, tr.boresight_az_deg, tr.boresight_el_deg, tr.target_az_deg,
+                         tr.target_el_deg, tr.base_heading_deg, tr.base_pitch_deg, tr.base_roll_deg,
+                         tr.az_joint_deg, tr.el_joint_deg);
+    }
+    if (daemon && tr.t_s >= next_status_s) {
+      next_status_s += o.status_period_s;
+      if (auto reply = status_request(sock.string(), R"({"cmd":"status"})", 200)) {
+        auto j = nlohmann::json::parse(*reply, nullptr, false);
+        if (!j.is_discarded()) last_status = std::move(j);
+      }
+      if (auto ended = daemon->poll()) {
+        side.exit_status = ended->exit_status;
+        side.note = fmt::format("daemon exited early at t = {:.1f} s (status {}, signal {}); see daemon.log",
+                                tr.t_s, ended->exit_status.value_or(-1), ended->signal.value_or(0));
+        break;
+      }
+    }
+  }
+
+  if (daemon) {
+    if (auto reply = status_request(sock.string(), R"({"cmd":"status"})", 500)) {
+      auto j = nlohmann::json::parse(*reply, nullptr, false);
+      if (!j.is_discarded()) last_status = std::move(j);
+    }
+    const DaemonExit e = daemon->stop(kDaemonStopGraceS);
+    side.cpu_s = e.cpu_s;
+    side.peak_rss_mb = e.peak_rss_mb;
+    if (!side.exit_status) side.exit_status = e.exit_status;
+    if (last_status.is_null() && side.note.empty()) side.note = "no reply on the status socket";
+  }
+  std::ofstream(o.out_dir / "status.json") << last_status.dump(2) << "\n";
+  read_status_timing(last_status, side);
+  side.faults = count_faults(last_status);
+  side.pointing = compute_metrics(series, o.scenario.camera_period_s, -1.0);
+  {
+    std::ofstream c(o.out_dir / "centroids.csv");
+    c << "x_deg,y_deg\n";
+    for (const Eigen::Vector2d& p : side.pointing.centroids_deg)
+      c << fmt::format("{:.5f},{:.5f}\n", p.x(), p.y());
+  }
+  const DeviceCounters dc = host.counters();
+  std::ofstream(o.out_dir / "devices.json") << nlohmann::json{{"imu_samples", dc.imu_samples},
+                                                              {"i2c_frames", dc.i2c_frames},
+                                                              {"dxl_packets", dc.dxl_packets},
+                                                              {"gps_bursts", dc.gps_bursts},
+                                                              {"pwm_frames_valid", dc.pwm_frames_valid},
+                                                              {"world_max_lag_s", max_lag_s},
+                                                              {"ground_hits", world.ground_hits()},
+                                                              {"gusts", world.base_motion().gusts_started}}
+                                                   .dump(2)
+                                            << "\n";
+  return side;
+}
+
+}  // namespace pointing::bench

@@ -1,0 +1,33 @@
+#pragma once
+// One side of a bench run: fake devices + world in real time + the daemon as a child process, and
+// the side's report (issue 6 items 2 and 4).
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "daemon/sky/wmm.hpp"
+#include "tests/bench/report/report.hpp"
+#include "tests/bench/world/scenario.hpp"
+
+namespace pointing::bench {
+
+struct SideOptions {
+  Scenario scenario;
+  std::uint64_t seed = 1;
+  std::string algorithms = "ours";        // written into an overlay config: [daemon] algorithms = "..."
+  std::filesystem::path out_dir;          // this side's directory (the daemon's cwd)
+  std::string daemon_path;                // empty or missing file: world-only run, noted in the report
+  std::vector<std::string> config_files;  // --config FILE... before the bench's overlay
+  int dxl_protocol = 2;
+  double world_dt_s = 1e-3;       // world step (≥ 1 kHz)
+  double record_period_s = 0.01;  // truth samples for the report (100 Hz)
+  double status_period_s = 1.0;   // daemon status polls
+};
+
+// Runs in real time for scenario.duration_s. Writes truth.csv, status.json (last daemon status),
+// daemon.log and the daemon's logs/ and state/ under out_dir. Throws at start-up failures.
+SideReport run_side(const SideOptions& options, const sky::WmmModel& wmm);
+
+}  // namespace pointing::bench

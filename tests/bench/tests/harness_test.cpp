@@ -1,0 +1,99 @@
+// BENCH-5 (README.md): the harness end to end with a stand-in process (devices created where
+// config/bench.toml expects them, arguments, status socket, rusage, report) — and the real bench
+// with build/bin/pointingd, skipped while the daemon has not been built.
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+#include <array>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string bin_dir() {
+  const char* b = std::getenv("POINTING_BIN_DIR");
+  return b ? b : "bin";
+}
+
+// Runs a command; returns its stdout.
+std::string run(const std::string& cmd, int* status) {
+  std::string out;
+  std::unique_ptr<FILE, int (*)(FILE*)> p(::popen(cmd.c_str(), "r"), ::pclose);
+  std::array<char, 4096> buf{};
+  while (p && std::fgets(buf.data(), buf.size(), p.get())) out += buf.data();
+  *status = p ? ::pclose(p.release()) : -1;
+  return out;
+}
+
+nlohmann::json last_line_json(const std::string& out) {
+  auto end = out.find_last_not_of('\n');
+  auto start = out.rfind('\n', end);
+  return nlohmann::json::parse(out.substr(start == std::string::npos ? 0 : start + 1, end - start));
+}
+
+fs::path temp_out(const char* name) {
+  const fs::path p =
+      fs::temp_directory_path() / (std::string("pb-") + name + "-" + std::to_string(::getpid()));
+  fs::remove_all(p);
+  return p;
+}
+
+TEST(BenchHarness, StandInDaemonEndToEnd) {
+  const fs::path out = temp_out("standin");
+  int status = 0;
+  const std::string cmd = bin_dir() +
+                          "/pointing-bench --scenario tethered --duration 4 --seed 3 --no-plots --out " +
+                          out.string() + " --daemon " + bin_dir() + "/bench_standin_daemon 2>/dev/null";
+  const std::string stdout_text = run(cmd, &status);
+  ASSERT_EQ(status, 0) << stdout_text;
+  const nlohmann::json j = last_line_json(stdout_text);
+  EXPECT_EQ(j["scenario"], "tethered");
+  EXPECT_EQ(j["seed"], 3);
+  for (const char* side : {"ours", "paper"}) {
+    const nlohmann::json& s = j[side];
+    EXPECT_DOUBLE_EQ(s["loop_period_p99_us"].get<double>(), 5123.5) << side;
+    EXPECT_DOUBLE_EQ(s["latency_p99_us"].get<double>(), 321.0) << side;
+    EXPECT_EQ(s["faults"].get<long long>(), 0) << side << ": a device path the daemon expects was missing";
+    EXPECT_GT(s["peak_rss_mb"].get<double>(), 8.0) << side;
+    EXPECT_GE(s["cpu_s"].get<double>(), 0.0) << side;
+    EXPECT_FALSE(s["accuracy_rms_deg"].is_null()) << side;
+  }
+  // The paper side's overlay reached the process.
+  EXPECT_TRUE(fs::exists(out / "paper" / "status.json"));
+  const auto st = nlohmann::json::parse(std::ifstream(out / "paper" / "status.json"));
+  EXPECT_EQ(st["algorithms"], "paper");
+  EXPECT_TRUE(fs::exists(out / "report.json"));
+  EXPECT_TRUE(fs::exists(out / "ours" / "truth.csv"));
+  fs::remove_all(out);
+}
+
+TEST(BenchEndToEnd, RealDaemonShortFloat) {
+  const fs::path daemon = fs::path(bin_dir()) / "pointingd";
+  if (!fs::exists(daemon))
+    GTEST_SKIP() << daemon << " does not exist yet: the end-to-end bench needs the daemon";
+  const fs::path out = temp_out("e2e");
+  int status = 0;
+  const std::string cmd = bin_dir() +
+                          "/pointing-bench --scenario float --duration 15 --seed 11 --no-plots --out " +
+                          out.string() + " 2>/dev/null";
+  const std::string stdout_text = run(cmd, &status);
+  ASSERT_EQ(status, 0) << stdout_text;
+  const nlohmann::json j = last_line_json(stdout_text);
+  for (const char* side : {"ours", "paper"}) {
+    EXPECT_FALSE(j[side]["cpu_s"].is_null()) << side;
+    EXPECT_FALSE(j[side]["loop_period_p99_us"].is_null())
+        << side << ": no loop timing from the status socket";
+    EXPECT_FALSE(j[side]["accuracy_rms_deg"].is_null()) << side;
+  }
+  fs::remove_all(out);
+}
+
+}  // namespace

@@ -40,6 +40,17 @@ SideReport run_side(const SideOptions& o, const sky::WmmModel& wmm) {
     std::ofstream f(overlay);
     f << "# Written by pointing-bench for this side of the run.\n[daemon]\nalgorithms = \"" << o.algorithms
       << "\"\n";
+    // The launch site as the fallback until the GPS fixes (and above 18 km, where it never does).
+    f << fmt::format("\n[site]\nlat_deg = {:.6f}\nlon_deg = {:.6f}\nheight_m = {:.1f}\n",
+                     o.scenario.track.launch_lat_deg, o.scenario.track.launch_lon_deg,
+                     o.scenario.track.start_height_m);
+    // The scenario's target as the only observation (sky_sections.cpp: body, or ra + dec).
+    f << "\n[[plan.observation]]\nname = \"" << o.scenario.target_name << "\"\n";
+    if (o.scenario.target.kind == sky::TargetKind::body) {
+      f << "body = \"" << sky::to_string(o.scenario.target.body) << "\"\n";
+    } else {
+      f << fmt::format("ra = {:.8f}\ndec = {:.8f}\n", o.scenario.target.ra_deg, o.scenario.target.dec_deg);
+    }
   }
 
   DeviceHostOptions ho;

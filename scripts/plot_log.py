@@ -139,28 +139,33 @@ def main():
         return [r.get(name, float("nan")) for r in ticks]
 
     os.makedirs(args.out, exist_ok=True)
+    # file -> (title, [panel: (y label, [(field, legend label)])])
     plots = {
-        "pointing_error.png": ("Pointing error", "deg",
-                               [("err_az_deg", "azimuth"), ("err_el_deg", "elevation"), ("err_total_deg", "total")]),
-        "attitude.png": ("Attitude estimate", "deg",
-                         [("att_az_deg", "azimuth"), ("att_el_deg", "elevation"), ("att_tilt_deg", "tilt")]),
-        "targets_vs_estimates.png": ("Target vs estimate", "deg",
-                                     [("target_az_deg", "target az"), ("att_az_deg", "estimate az"),
-                                      ("target_el_deg", "target el"), ("att_el_deg", "estimate el")]),
-        "servo_commands.png": ("Servo commands", "deg or deg/s",
-                               [("az_cmd_rate_dps", "az rate cmd [deg/s]"), ("az_cmd_deg", "az cmd [deg]"),
-                                ("el_cmd_deg", "el cmd [deg]")]),
+        "pointing_error.png": ("Pointing error (target - estimate)", [
+            ("deg", [("err_az_deg", "azimuth"), ("err_el_deg", "elevation"), ("err_total_deg", "total")])]),
+        "attitude.png": ("Attitude estimate", [
+            ("azimuth [deg]", [("att_az_deg", "azimuth"), ("att_az_sigma_deg", "1-sigma")]),
+            ("elevation / tilt [deg]", [("att_el_deg", "elevation"), ("att_tilt_deg", "tilt"),
+                                        ("att_el_sigma_deg", "el 1-sigma")])]),
+        "targets_vs_estimates.png": ("Target vs estimate", [
+            ("azimuth [deg]", [("target_az_deg", "target"), ("att_az_deg", "estimate")]),
+            ("elevation [deg]", [("target_el_deg", "target"), ("att_el_deg", "estimate")])]),
+        "servo_commands.png": ("Servo commands and joint angles", [
+            ("az rate [deg/s]", [("az_cmd_rate_dps", "az rate command")]),
+            ("angle [deg]", [("az_cmd_deg", "az command"), ("az_joint_deg", "az joint"),
+                             ("el_cmd_deg", "el command"), ("el_joint_deg", "el joint")])]),
     }
     written = []
-    for fname, (title, unit, series) in plots.items():
-        fig, ax = plt.subplots(figsize=(10, 4))
-        for field, label in series:
-            ax.plot(t, col(field), label=label, linewidth=0.8)
-        ax.set_title(title)
-        ax.set_xlabel("time since first tick [s]")
-        ax.set_ylabel(unit)
-        ax.grid(True, alpha=0.3)
-        ax.legend(loc="upper right")
+    for fname, (title, panels) in plots.items():
+        fig, axes = plt.subplots(len(panels), 1, figsize=(10, 3 + 2 * len(panels)), sharex=True, squeeze=False)
+        for ax, (unit, series) in zip(axes[:, 0], panels):
+            for field, label in series:
+                ax.plot(t, col(field), label=label, linewidth=0.8)
+            ax.set_ylabel(unit)
+            ax.grid(True, alpha=0.3)
+            ax.legend(loc="upper right")
+        axes[0, 0].set_title(title)
+        axes[-1, 0].set_xlabel("time since first tick [s]")
         fig.tight_layout()
         fig.savefig(os.path.join(args.out, fname), dpi=100)
         plt.close(fig)

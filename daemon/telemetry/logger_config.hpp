@@ -9,8 +9,9 @@
 
 namespace pointing::telemetry {
 
-// Compile-time ring size; config.queue_capacity may only lower it. 4096 records of <= 168 B is
-// ~0.7 MiB: ~4 s of a 200 Hz loop with its IMU, magnetometer and servo records.
+// Compile-time ring size; config.queue_capacity may only lower it. A queue slot is 136 B (the
+// largest record, tick, plus the variant index), so 4096 slots are 0.56 MiB: ~8 s of the 200 Hz
+// record mix (tick + IMU every tick, magnetometer + servo every 4th, GPS at 1 Hz: ~500 records/s).
 inline constexpr std::size_t kMaxQueueCapacity = 4096;
 
 struct TelemetryLoggerConfig {

@@ -60,7 +60,8 @@ void BM_Push(benchmark::State& state) {
   state.counters["dropped"] = static_cast<double>(logger.stats().records_dropped);
   std::filesystem::remove_all(dir);
 }
-BENCHMARK(BM_Push);
+// Fixed iterations: each 1024 pushes wait (untimed) for the logger to drain, ~one 10 ms poll.
+BENCHMARK(BM_Push)->Iterations(200000);
 
 void BM_WriterThroughput(benchmark::State& state) {
   const auto dir = bench_dir("throughput");

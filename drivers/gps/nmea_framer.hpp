@@ -17,8 +17,9 @@ struct NmeaFramerConfig {
   // so the hard limit is larger; sentences between the two are accepted and counted.
   std::size_t standard_max_chars = 82;
   std::size_t hard_max_chars = 128;
-  // NMEA makes the checksum optional for some talkers, and gpsd passes sentences without one.
-  // For flight we reject them by default: a sentence nobody can verify is not a fix.
+  // NMEA makes the checksum optional for some talkers, and gpsd 3.22 passes sentences without
+  // one (checked with gpsfake). For flight we reject them by default: a sentence nobody can
+  // verify is not a fix (README "Decisions").
   bool accept_missing_checksum = false;
 };
 

@@ -1,0 +1,56 @@
+#pragma once
+// What an attitude estimator reports, and the interface both estimators implement so the app can
+// select `baseline = "paper"` or `"ours"` (daemon/estimate/README.md). Frames: daemon/common/README.md.
+#include <cstdint>
+
+#include <Eigen/Geometry>
+
+#include "drivers/common/samples.hpp"
+
+namespace pointing::estimate {
+
+struct AttitudeEstimate {
+  std::int64_t t_mono_ns = 0;  // time of the last IMU sample folded in
+  Eigen::Quaterniond q_elev_to_ned = Eigen::Quaterniond::Identity();
+  double boresight_az_rad = 0.0;                            // true north through east, [0, 2π)
+  double boresight_el_rad = 0.0;                            // above the horizontal
+  Eigen::Vector3d gyro_bias_rps = Eigen::Vector3d::Zero();  // elevation-frame axes
+  double gyro_bias_sigma_rps = 0.0;                         // RMS over the three axes
+  double temp_c = 0.0;                                      // die temperature of the last IMU sample
+  // 1σ confidence: tilt = RMS of the two horizontal rotation error components, heading = rotation
+  // about NED down. NaN when the estimator does not model it (the paper baseline's heading).
+  double sigma_tilt_rad = 0.0;
+  double sigma_heading_rad = 0.0;
+  bool initialised = false;     // a first accelerometer tilt has been taken
+  bool heading_valid = false;   // a magnetometer sample has set the heading
+  bool accel_rejected = false;  // the last accelerometer sample was not used (|a| gate)
+  std::uint32_t accel_rejected_count = 0;
+  std::uint32_t mag_rejected_count = 0;
+  double accel_disturbance_rad = 0.0;  // RMS accelerometer-vs-gyro disagreement (sway), slow average
+};
+
+enum class ImuUpdate : std::uint8_t { ok, initialised, accel_rejected, bad_dt };
+enum class MagUpdate : std::uint8_t {
+  ok,
+  heading_initialised,
+  overflow,
+  not_initialised,
+  field_rejected,
+  innovation_rejected
+};
+
+class AttitudeEstimator {
+ public:
+  virtual ~AttitudeEstimator() = default;
+  // Gyro propagation to the sample's time, then the accelerometer as gravity reference (when the
+  // estimator trusts it). Samples in chip axes, time from the sample (never arrival time).
+  virtual ImuUpdate update_imu(const ImuSample& sample) = 0;
+  // Magnetometer sample of the azimuth-frame compass; el_joint_rad is the elevation joint angle at
+  // the sample's time (rotates the azimuth frame into the elevation frame).
+  virtual MagUpdate update_mag(const MagSample& sample, double el_joint_rad) = 0;
+  // Magnetic declination (true − magnetic heading), east positive, from the sky layer's WMM.
+  virtual void set_declination_rad(double declination_rad) = 0;
+  virtual AttitudeEstimate estimate() const = 0;
+};
+
+}  // namespace pointing::estimate

@@ -1,0 +1,236 @@
+#include "daemon/estimate/mekf.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "daemon/estimate/frames.hpp"
+
+namespace pointing::estimate {
+namespace {
+
+Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
+  Eigen::Matrix3d m;
+  m << 0.0, -v.z(), v.y(), v.z(), 0.0, -v.x(), -v.y(), v.x(), 0.0;
+  return m;
+}
+
+// exp of a rotation vector as a unit quaternion.
+Eigen::Quaterniond quat_exp(const Eigen::Vector3d& rotvec) {
+  const double angle = rotvec.norm();
+  if (angle < 1e-12) {
+    return Eigen::Quaterniond(1.0, 0.5 * rotvec.x(), 0.5 * rotvec.y(), 0.5 * rotvec.z()).normalized();
+  }
+  return Eigen::Quaterniond(Eigen::AngleAxisd(angle, rotvec / angle));
+}
+
+// 2nd-order DLPF: equivalent noise bandwidth 1.11 × the −3 dB bandwidth (CONTROL.md §5).
+constexpr double kEnbwFactor = 1.11;
+
+}  // namespace
+
+Mekf::Mekf(const MekfConfig& config) : config_(config) {
+  const double sigma_g = config_.accel_noise_density_g_rthz * std::sqrt(kEnbwFactor * config_.accel_dlpf_hz);
+  r_accel_noise_ = sigma_g * sigma_g;
+  innovation_power_ = r_accel_noise_;
+}
+
+void Mekf::set_gyro_bias(const Eigen::Vector3d& bias_rps, double sigma_rps) {
+  bias_rps_ = bias_rps;
+  bias_preset_ = true;
+  bias_preset_sigma_rps_ = sigma_rps;
+  p_.block<3, 3>(3, 3) = Eigen::Matrix3d::Identity() * sigma_rps * sigma_rps;
+}
+
+void Mekf::initialise_from_accel(const Eigen::Vector3d& up_body) {
+  // At rest the specific force in the body is up_body = (sin θ, −sin φ cos θ, −cos φ cos θ) for
+  // R = Rz(ψ)·Ry(θ)·Rx(φ); the heading ψ is left at 0 until the magnetometer sets it.
+  const double pitch = std::atan2(up_body.x(), std::hypot(up_body.y(), up_body.z()));
+  const double roll = std::atan2(-up_body.y(), -up_body.z());
+  q_ = rot_y(pitch) * rot_x(roll);
+  const double tilt_var = config_.initial_tilt_sigma_rad * config_.initial_tilt_sigma_rad;
+  const double heading_var = std::numbers::pi * std::numbers::pi / 3.0;  // uniform over a turn
+  const Eigen::Matrix3d r = q_.toRotationMatrix();
+  const Eigen::Vector3d var_ned(tilt_var, tilt_var, heading_var);
+  p_.setZero();
+  p_.block<3, 3>(0, 0) = r.transpose() * var_ned.asDiagonal() * r;  // NED-frame prior → body error
+  const double bias_sigma = bias_preset_ ? bias_preset_sigma_rps_ : config_.initial_bias_sigma_rps;
+  p_.block<3, 3>(3, 3) = Eigen::Matrix3d::Identity() * bias_sigma * bias_sigma;
+}
+
+void Mekf::apply_correction(const Eigen::Matrix<double, 6, 1>& dx) {
+  q_ = (q_ * quat_exp(dx.head<3>())).normalized();
+  bias_rps_ += dx.tail<3>();
+}
+
+ImuUpdate Mekf::update_imu(const ImuSample& sample) {
+  const Eigen::Vector3d accel = config_.q_imu_chip_to_elev * to_eigen(sample.accel_mps2);
+  const Eigen::Vector3d gyro = config_.q_imu_chip_to_elev * to_eigen(sample.gyro_rps);
+  temp_c_ = sample.temp_c;
+  const double accel_norm = accel.norm();
+  const bool accel_ok =
+      accel_norm > 0.0 && std::abs(accel_norm / config_.gravity_mps2 - 1.0) <= config_.accel_norm_gate;
+
+  if (!initialised_) {
+    last_t_ns_ = sample.t_mono_ns;
+    if (!accel_ok) {
+      return ImuUpdate::accel_rejected;  // wait for a usable gravity reference
+    }
+    initialise_from_accel(accel / accel_norm);
+    initialised_ = true;
+    return ImuUpdate::initialised;
+  }
+
+  const double dt_s = 1e-9 * static_cast<double>(sample.t_mono_ns - last_t_ns_);
+  last_t_ns_ = sample.t_mono_ns;
+  if (!(dt_s > 0.0) || dt_s > config_.max_dt_s) {
+    return ImuUpdate::bad_dt;
+  }
+
+  // --- Propagation. δθ̇ = −[ω×]δθ − δb − n_g, δḃ = n_b (body-frame error, q_true = q ⊗ δq).
+  const Eigen::Vector3d omega = gyro - bias_rps_;
+  const Eigen::Quaterniond dq = quat_exp(omega * dt_s);
+  q_ = (q_ * dq).normalized();
+  Mat6 phi = Mat6::Identity();
+  phi.block<3, 3>(0, 0) = dq.toRotationMatrix().transpose();
+  phi.block<3, 3>(0, 3) = -Eigen::Matrix3d::Identity() * dt_s;
+  const double q_angle = config_.gyro_noise_density_rps_rthz * config_.gyro_noise_density_rps_rthz * dt_s;
+  const double q_bias = config_.gyro_bias_walk_rps_rts * config_.gyro_bias_walk_rps_rts * dt_s;
+  p_ = phi * p_ * phi.transpose();
+  p_.diagonal().head<3>().array() += q_angle;
+  p_.diagonal().tail<3>().array() += q_bias;
+  // Scale-factor uncertainty along the rotation axis, for fast turns only: below the dead zone (sway,
+  // a few °/s) a scale error is a bounded in-phase error of a few % of the motion, which white
+  // process noise would overstate and so let the sway in through the accelerometer.
+  const double rate = omega.norm();
+  if (rate > config_.gyro_scale_dead_zone_rps) {
+    const double scale_rate = config_.gyro_scale_sigma * (rate - config_.gyro_scale_dead_zone_rps);
+    const Eigen::Vector3d axis = omega / rate;
+    p_.block<3, 3>(0, 0) += (scale_rate * scale_rate * dt_s) * axis * axis.transpose();
+  }
+
+  // --- Accelerometer as gravity reference.
+  accel_rejected_ = !accel_ok;
+  if (!accel_ok) {
+    ++accel_rejected_count_;
+    return ImuUpdate::accel_rejected;
+  }
+  const Eigen::Vector3d up_meas = accel / accel_norm;
+  const Eigen::Vector3d up_pred = q_.conjugate() * Eigen::Vector3d(0.0, 0.0, -1.0);
+  const Eigen::Vector3d residual = up_meas - up_pred;
+  Eigen::Matrix<double, 3, 6> h = Eigen::Matrix<double, 3, 6>::Zero();
+  h.block<3, 3>(0, 0) = skew(up_pred);  // up_true ≈ up_pred + up_pred × δθ
+
+  // Adaptive R: the innovation power beyond what noise and the filter's own uncertainty explain is a
+  // non-gravity specific force (sway); as coloured noise of correlation time τ_c it weighs like white
+  // noise of variance (2·τ_c/dt)·power per sample.
+  const Eigen::Matrix3d hph = h * p_ * h.transpose();
+  const double expected_power = r_accel_noise_ + 0.5 * hph.trace();
+  const double alpha = std::min(1.0, dt_s / config_.accel_disturbance_avg_s);
+  innovation_power_ += alpha * (0.5 * residual.squaredNorm() - innovation_power_);
+  const double excess = std::max(0.0, innovation_power_ - 1.1 * expected_power);
+  const double wn = config_.min_tilt_natural_freq_rps;
+  const double r_accel_max =
+      config_.gyro_bias_walk_rps_rts * config_.gyro_bias_walk_rps_rts / (wn * wn * wn * wn * dt_s);
+  const double r_accel =
+      std::min(std::max(r_accel_noise_, r_accel_max),
+               r_accel_noise_ + (2.0 * config_.accel_disturbance_corr_time_s / dt_s) * excess);
+
+  const Eigen::Matrix3d s = hph + Eigen::Matrix3d::Identity() * r_accel;
+  const Eigen::Matrix<double, 6, 3> k = p_ * h.transpose() * s.inverse();
+  apply_correction(k * residual);
+  const Mat6 i_kh = Mat6::Identity() - k * h;
+  p_ = i_kh * p_ * i_kh.transpose() + k * (r_accel * k.transpose());  // Joseph form
+  return ImuUpdate::ok;
+}
+
+MagUpdate Mekf::update_mag(const MagSample& sample, double el_joint_rad) {
+  if (sample.overflow) {
+    ++mag_rejected_count_;
+    return MagUpdate::overflow;
+  }
+  if (!initialised_) {
+    return MagUpdate::not_initialised;
+  }
+  const Eigen::Vector3d m_az =
+      config_.q_mag_chip_to_az * config_.mag_calibration.apply(to_eigen(sample.field_ut));
+  // R_elev_to_az = Ry(el_joint) (daemon/common/README.md), so m_elev = Ry(el_joint)ᵀ·m_az.
+  const Eigen::Vector3d m_elev = rot_y(el_joint_rad).conjugate() * m_az;
+  const double field_ut = m_elev.norm();
+  if (expected_field_ut_ > 0.0 && std::abs(field_ut / expected_field_ut_ - 1.0) > config_.mag_field_gate) {
+    ++mag_rejected_count_;
+    return MagUpdate::field_rejected;  // a servo current or a nearby magnet, not the Earth's field
+  }
+  const Eigen::Vector3d m_ned = q_ * m_elev;
+  const double horizontal_ut = std::hypot(m_ned.x(), m_ned.y());
+  if (horizontal_ut < config_.mag_min_horizontal_ut) {
+    ++mag_rejected_count_;
+    return MagUpdate::field_rejected;
+  }
+  // Magnetic north lies at azimuth = declination; the yaw correction (about NED down) is the gap.
+  const double innovation = wrap_pi(config_.declination_rad - std::atan2(m_ned.y(), m_ned.x()));
+  if (!heading_valid_) {
+    q_ = (rot_z(innovation) * q_).normalized();
+    heading_valid_ = true;
+    return MagUpdate::heading_initialised;
+  }
+  // Full Jacobian of the heading w.r.t. the body-frame error: m_ned ≈ m̂_ned − R̂·[m_b×]·δθ, so tilt
+  // errors show up in the heading (by tan(dip)); S therefore accounts for them. The correction itself
+  // is then projected onto the rotation about NED down: the magnetometer is a heading reference only
+  // (a soft-iron or servo-current error must not tip the elevation). Joseph form keeps P consistent
+  // for this modified gain.
+  const Eigen::Matrix3d r_hat = q_.toRotationMatrix();
+  const Eigen::Vector3d daz_dm(-m_ned.y() / (horizontal_ut * horizontal_ut),
+                               m_ned.x() / (horizontal_ut * horizontal_ut), 0.0);
+  Eigen::Matrix<double, 1, 6> h = Eigen::Matrix<double, 1, 6>::Zero();
+  h.head<3>() = -(daz_dm.transpose() * r_hat * skew(m_elev));
+  const double sigma_heading = config_.mag_noise_ut / horizontal_ut;
+  const double r = sigma_heading * sigma_heading;
+  const double s = (h * p_ * h.transpose())(0, 0) + r;
+  // 5σ, but never tighter than 2°: unmodelled (sway-correlated) tilt errors must not lock it out.
+  const double gate_rad =
+      std::max(config_.mag_innovation_gate_sigma * std::sqrt(s), config_.mag_innovation_gate_floor_rad);
+  if (std::abs(innovation) > gate_rad) {
+    ++mag_rejected_count_;
+    if (++mag_consecutive_rejects_ >= config_.mag_reinit_after_rejects) {
+      // Persistent disagreement: re-seed the heading from the next sample and reopen its variance.
+      heading_valid_ = false;
+      mag_consecutive_rejects_ = 0;
+      const Eigen::Vector3d down_body = r_hat.transpose() * Eigen::Vector3d::UnitZ();
+      p_.block<3, 3>(0, 0) += (std::numbers::pi * std::numbers::pi / 3.0) * down_body * down_body.transpose();
+    }
+    return MagUpdate::innovation_rejected;
+  }
+  mag_consecutive_rejects_ = 0;
+  Eigen::Matrix<double, 6, 1> k = p_ * h.transpose() / s;
+  const Eigen::Vector3d down_body = r_hat.transpose() * Eigen::Vector3d::UnitZ();
+  k.head<3>() = down_body * down_body.dot(k.head<3>());
+  apply_correction(k * innovation);
+  const Mat6 i_kh = Mat6::Identity() - k * h;
+  p_ = i_kh * p_ * i_kh.transpose() + k * (r * k.transpose());
+  return MagUpdate::ok;
+}
+
+AttitudeEstimate Mekf::estimate() const {
+  AttitudeEstimate e;
+  e.t_mono_ns = last_t_ns_;
+  e.q_elev_to_ned = q_;
+  const AzEl azel = boresight_az_el(q_);
+  e.boresight_az_rad = azel.az_rad;
+  e.boresight_el_rad = azel.el_rad;
+  e.gyro_bias_rps = bias_rps_;
+  e.gyro_bias_sigma_rps = std::sqrt(std::max(0.0, p_.diagonal().tail<3>().mean()));
+  e.temp_c = temp_c_;
+  const Eigen::Matrix3d r = q_.toRotationMatrix();
+  const Eigen::Matrix3d p_ned = r * p_.block<3, 3>(0, 0) * r.transpose();
+  e.sigma_tilt_rad = std::sqrt(std::max(0.0, 0.5 * (p_ned(0, 0) + p_ned(1, 1))));
+  e.sigma_heading_rad = std::sqrt(std::max(0.0, p_ned(2, 2)));
+  e.initialised = initialised_;
+  e.heading_valid = heading_valid_;
+  e.accel_rejected = accel_rejected_;
+  e.accel_rejected_count = accel_rejected_count_;
+  e.mag_rejected_count = mag_rejected_count_;
+  e.accel_disturbance_rad = std::sqrt(std::max(0.0, innovation_power_));
+  return e;
+}
+
+}  // namespace pointing::estimate

@@ -1,0 +1,109 @@
+#pragma once
+// The default attitude filter: a multiplicative EKF on the elevation frame's attitude q_elev_to_ned
+// with the gyro bias as states (error state δθ in the body frame, δb; 6×6 covariance).
+//
+// - Propagation: gyro (chip → elevation frame by the mounting rotation) minus bias; process noise from
+//   the datasheet angle random walk, the bias random walk, and the gyro scale tolerance × |ω| above a
+//   dead zone (so a fast spin widens the covariance and the references pull the attitude back quickly
+//   afterwards, while sway does not).
+// - Accelerometer: gravity reference only when |a| is within a gate of 1 g, and with an adaptive
+//   measurement variance R = R_noise + (2·τ_c/dt)·(excess innovation power): on a swinging payload the
+//   accelerometer sees the string, so the sway raises R and the crossover falls well below the 0.2 Hz
+//   pendulum (CONTROL.md §5, "KF, R = accel noise + sway variance ×30" at 100 Hz ⇒ τ_c = 0.15 s),
+//   capped so the tilt loop keeps a natural frequency of at least 0.15 rad/s (bias drift).
+// - Magnetometer (on the azimuth frame): calibrated, rotated into the elevation frame with the
+//   elevation joint angle, tilt-compensated by the full estimated attitude, a heading-only update
+//   against the caller's WMM declination, with field-strength and innovation gates.
+// No allocation in the per-sample path (fixed-size Eigen types only).
+#include <numbers>
+
+#include <Eigen/Dense>
+
+#include "daemon/estimate/attitude.hpp"
+#include "daemon/estimate/mag_calibration.hpp"
+
+namespace pointing::estimate {
+
+struct MekfConfig {
+  Eigen::Quaterniond q_imu_chip_to_elev = Eigen::Quaterniond::Identity();
+  Eigen::Quaterniond q_mag_chip_to_az = Eigen::Quaterniond::Identity();
+  MagCalibration mag_calibration{};
+  // Gyro angle random walk: 0.005 °/s/√Hz (PS-MPU-6000A §6.1, CONTROL.md §5).
+  double gyro_noise_density_rps_rthz = 0.005 * std::numbers::pi / 180.0;
+  // Gyro bias random walk: 2e-3 °/s/√s (CONTROL.md §5, ⚠ assumption; the datasheet gives none).
+  double gyro_bias_walk_rps_rts = 2e-3 * std::numbers::pi / 180.0;
+  // Gyro sensitivity tolerance ±3 % (PS-MPU-6000A §6.1), as a 1σ scale uncertainty.
+  double gyro_scale_sigma = 0.03;
+  // Applied above 20 °/s: the sway's rates (CONTROL.md §4: 1.35/3.87 °/s RMS in elevation/tilt) stay
+  // below it; a slew or the turbulent azimuth spin (25.7 °/s RMS) do not.
+  double gyro_scale_dead_zone_rps = 20.0 * std::numbers::pi / 180.0;
+  // Accelerometer: 400 µg/√Hz through the DLPF (ENBW 1.11·BW, CONTROL.md §5); 44 Hz by default
+  // (DLPF_CFG 3, CONTROL.md §6) → 2.8 mg per sample.
+  double accel_noise_density_g_rthz = 400e-6;
+  double accel_dlpf_hz = 44.0;
+  // |a| gate: the accelerometer is a gravity reference only within ±5 % of 1 g.
+  double accel_norm_gate = 0.05;
+  double gravity_mps2 = 9.80665;
+  // Correlation time of the accelerometer's non-gravity error (sway), see the header comment.
+  double accel_disturbance_corr_time_s = 0.15;
+  // Averaging time of the innovation power: several pendulum periods (0.2 Hz → 5 s).
+  double accel_disturbance_avg_s = 20.0;
+  // Floor on the tilt loop's natural frequency ωn = (q_bias / r)^¼: R is capped so the bias states
+  // still follow thermal drift. CONTROL.md §5: on turbulent sway a Mahony PI at ωn = 0.1 rad/s did
+  // best (0.195° against 0.36° at 0.05 and 0.29° at 0.2 rad/s); on this filter a sweep of the sway
+  // scenario (seed 1, with the 0.001 °/s² bias ramp) gave 0.525/0.223/0.204° at 0.07/0.10/0.15 rad/s.
+  double min_tilt_natural_freq_rps = 0.15;
+  // Magnetometer per-axis noise: HMC5883L 2 mG = 0.2 µT (datasheet features; CONTROL.md §5).
+  double mag_noise_ut = 0.2;
+  double mag_field_gate = 0.15;  // reject |B| more than 15 % from the expected field
+  double mag_min_horizontal_ut = 5.0;
+  double mag_innovation_gate_sigma = 5.0;
+  double mag_innovation_gate_floor_rad = 2.0 * std::numbers::pi / 180.0;
+  int mag_reinit_after_rejects = 50;  // then trust the magnetometer again (e.g. after a long outage)
+  // Initial uncertainties.
+  double initial_tilt_sigma_rad = 2.0 * std::numbers::pi / 180.0;
+  // Gyro bias prior when nothing better is known: the datasheet ZRO bound ±20 °/s as uniform 1σ.
+  double initial_bias_sigma_rps = 20.0 / 1.7320508075688772 * std::numbers::pi / 180.0;
+  double max_dt_s = 0.1;
+  double declination_rad = 0.0;
+};
+
+class Mekf final : public AttitudeEstimator {
+ public:
+  explicit Mekf(const MekfConfig& config = {});
+  ImuUpdate update_imu(const ImuSample& sample) override;
+  MagUpdate update_mag(const MagSample& sample, double el_joint_rad) override;
+  void set_declination_rad(double declination_rad) override { config_.declination_rad = declination_rad; }
+  AttitudeEstimate estimate() const override;
+
+  // Start from a known bias (start-up capture or the persisted, temperature-tagged value).
+  void set_gyro_bias(const Eigen::Vector3d& bias_rps, double sigma_rps);
+  // Expected field strength for the |B| gate (WMM F or the calibration's); 0 disables the gate.
+  void set_expected_field_ut(double field_ut) { expected_field_ut_ = field_ut; }
+  void set_mag_calibration(const MagCalibration& calibration) { config_.mag_calibration = calibration; }
+
+ private:
+  using Mat6 = Eigen::Matrix<double, 6, 6>;
+  void initialise_from_accel(const Eigen::Vector3d& up_body);
+  void apply_correction(const Eigen::Matrix<double, 6, 1>& dx);
+
+  MekfConfig config_;
+  Eigen::Quaterniond q_ = Eigen::Quaterniond::Identity();
+  Eigen::Vector3d bias_rps_ = Eigen::Vector3d::Zero();
+  Mat6 p_ = Mat6::Zero();
+  double r_accel_noise_ = 0.0;     // per-axis variance of the normalised accelerometer, noise only
+  double innovation_power_ = 0.0;  // slow average of |r|²/2
+  double expected_field_ut_ = 0.0;
+  std::int64_t last_t_ns_ = 0;
+  double temp_c_ = 0.0;
+  bool initialised_ = false;
+  bool heading_valid_ = false;
+  bool accel_rejected_ = false;
+  bool bias_preset_ = false;
+  double bias_preset_sigma_rps_ = 0.0;
+  std::uint32_t accel_rejected_count_ = 0;
+  std::uint32_t mag_rejected_count_ = 0;
+  int mag_consecutive_rejects_ = 0;
+};
+
+}  // namespace pointing::estimate

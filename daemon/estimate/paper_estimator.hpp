@@ -1,0 +1,44 @@
+#pragma once
+// The paper's attitude (its §"Attitude"): elevation from the accelerometer's arctan fused with the
+// gyro by the TKJ Kalman; azimuth = atan2(−My, Mx) of the HMC5883L, no tilt compensation, plus a
+// constant declination (paper: −1°33′ at Hoskote). Roll is not estimated (taken as zero).
+#include <numbers>
+
+#include "daemon/estimate/attitude.hpp"
+#include "daemon/estimate/tkj_kalman.hpp"
+
+namespace pointing::estimate {
+
+struct PaperEstimatorConfig {
+  TkjKalmanConfig kalman{};
+  // Paper §"Magnetometer": −1°33′ declination for Hoskote (13.11° N, 77.81° E).
+  double declination_rad = -(1.0 + 33.0 / 60.0) * std::numbers::pi / 180.0;
+  Eigen::Quaterniond q_imu_chip_to_elev = Eigen::Quaterniond::Identity();
+  Eigen::Quaterniond q_mag_chip_to_az = Eigen::Quaterniond::Identity();
+  double max_dt_s = 0.1;  // a longer gap restarts the integration instead of jumping
+};
+
+class PaperEstimator final : public AttitudeEstimator {
+ public:
+  explicit PaperEstimator(const PaperEstimatorConfig& config = {});
+  ImuUpdate update_imu(const ImuSample& sample) override;
+  MagUpdate update_mag(const MagSample& sample, double el_joint_rad) override;
+  void set_declination_rad(double declination_rad) override { config_.declination_rad = declination_rad; }
+  AttitudeEstimate estimate() const override;
+
+  // Elevation from the accelerometer alone (the paper's arctan, in this frame's axes): exposed for the
+  // accel-only column of pointing-eval fusion.
+  static double accel_elevation_rad(const Eigen::Vector3d& accel_elev_mps2);
+
+ private:
+  PaperEstimatorConfig config_;
+  TkjKalman kalman_;
+  bool initialised_ = false;
+  bool heading_valid_ = false;
+  std::int64_t last_t_ns_ = 0;
+  double temp_c_ = 0.0;
+  double mag_az_rad_ = 0.0;
+  std::uint32_t mag_rejected_ = 0;
+};
+
+}  // namespace pointing::estimate

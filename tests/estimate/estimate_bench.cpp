@@ -1,0 +1,74 @@
+// EST-12: one estimator step in ns (issue 5: ≤ 10 µs together with the controller).
+#include <vector>
+
+#include <benchmark/benchmark.h>
+
+#include "daemon/estimate/mekf.hpp"
+#include "daemon/estimate/paper_estimator.hpp"
+#include "tests/estimate/fusion_scenarios.hpp"
+
+namespace {
+
+using pointing::estimate_test::Scenario;
+using pointing::estimate_test::ScenarioConfig;
+using pointing::estimate_test::ScenarioStep;
+
+std::vector<ScenarioStep> recorded_steps() {
+  ScenarioConfig c;
+  c.motion = pointing::estimate_test::Motion::turbulent;
+  Scenario sc(c, 42);
+  std::vector<ScenarioStep> steps;
+  for (int i = 0; i < 4000; ++i) {
+    steps.push_back(sc.next());
+  }
+  return steps;
+}
+
+void BM_MekfImuStep(benchmark::State& state) {  // gyro predict + accel update
+  const auto steps = recorded_steps();
+  pointing::estimate::Mekf f;
+  std::size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(f.update_imu(steps[i % steps.size()].imu));
+    ++i;
+  }
+}
+BENCHMARK(BM_MekfImuStep);
+
+void BM_MekfMagUpdate(benchmark::State& state) {
+  const auto steps = recorded_steps();
+  pointing::estimate::Mekf f;
+  pointing::MagSample mag;
+  for (const auto& s : steps) {
+    f.update_imu(s.imu);
+    if (s.mag) {
+      f.update_mag(*s.mag, s.el_joint_rad);
+      mag = *s.mag;
+    }
+  }
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(f.update_mag(mag, 30.0 * 3.14159265358979 / 180.0));
+  }
+}
+BENCHMARK(BM_MekfMagUpdate);
+
+void BM_MekfEstimate(benchmark::State& state) {
+  pointing::estimate::Mekf f;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(f.estimate());
+  }
+}
+BENCHMARK(BM_MekfEstimate);
+
+void BM_PaperImuStep(benchmark::State& state) {
+  const auto steps = recorded_steps();
+  pointing::estimate::PaperEstimator p;
+  std::size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(p.update_imu(steps[i % steps.size()].imu));
+    ++i;
+  }
+}
+BENCHMARK(BM_PaperImuStep);
+
+}  // namespace

@@ -1,0 +1,40 @@
+// EST-4/EST-5: the default filter against the paper's Kalman on known truth (issue 5 "How it is
+// checked": static ≤ ½, sway ≤ 0.3× the paper's Kalman, on seeds the tests draw freshly).
+#include <gtest/gtest.h>
+
+#include "tests/estimate/fusion_scenarios.hpp"
+#include "tests/estimate/test_seed.hpp"
+
+namespace pointing::estimate_test {
+namespace {
+
+TEST(Fusion, StaticThirtyDegreesBeatsPaperKalmanByHalf) {
+  const std::uint64_t seed = fresh_seed("static");
+  const ElevationComparison r = compare_elevation(static_setup(), seed);
+  std::cout << "static: accel " << r.accel_only_deg << " paper " << r.paper_kalman_deg << " ours "
+            << r.ours_deg << " deg, sigma " << r.ours_sigma_tilt_deg << " bias err " << r.ours_bias_error_dps
+            << " dps\n";
+  // Accel-only at DLPF 44 Hz: 2.8 mg per sample → 0.16° (CONTROL.md §5 derived table).
+  EXPECT_NEAR(r.accel_only_deg, 0.16, 0.02);
+  EXPECT_LE(r.ours_deg, 0.5 * r.paper_kalman_deg);
+  // The reported σ is an honest confidence figure: within a factor 2 of the actual error.
+  EXPECT_LT(r.ours_sigma_tilt_deg, 2.0 * r.ours_deg + 0.005);
+  EXPECT_GT(r.ours_sigma_tilt_deg, 0.5 * r.ours_deg);
+}
+
+TEST(Fusion, TurbulentSwayBeatsPaperKalmanByPointThree) {
+  const std::uint64_t seed = fresh_seed("sway");
+  ComparisonSetup setup = sway_setup();
+  setup.scored_s = 240.0;  // keeps the test binary quick; the eval scores 300 s
+  const ElevationComparison r = compare_elevation(setup, seed);
+  std::cout << "sway: accel " << r.accel_only_deg << " paper " << r.paper_kalman_deg << " ours " << r.ours_deg
+            << " deg, sigma " << r.ours_sigma_tilt_deg << " bias err " << r.ours_bias_error_dps << " dps\n";
+  // The accelerometer sees the string: wrong by the whole sway (CONTROL.md §5: 0.79° turbulent).
+  EXPECT_GT(r.accel_only_deg, 0.4);
+  // The TKJ crossover (0.8 Hz at 200 Hz) lies above the 0.2 Hz pendulum: no better than the accel.
+  EXPECT_GT(r.paper_kalman_deg, 0.8 * r.accel_only_deg);
+  EXPECT_LE(r.ours_deg, 0.3 * r.paper_kalman_deg);
+}
+
+}  // namespace
+}  // namespace pointing::estimate_test

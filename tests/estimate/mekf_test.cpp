@@ -1,0 +1,162 @@
+// EST-3..EST-7: the MEKF's behaviour on known truth — spin recovery, bias convergence on a swinging
+// payload, |a| gating, mounting rotation, magnetometer through the elevation joint, honest σ.
+#include <cmath>
+#include <numbers>
+
+#include <gtest/gtest.h>
+
+#include "daemon/estimate/estimator_factory.hpp"
+#include "daemon/estimate/frames.hpp"
+#include "daemon/estimate/mekf.hpp"
+#include "tests/estimate/fusion_scenarios.hpp"
+#include "tests/estimate/test_seed.hpp"
+
+namespace pointing::estimate_test {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+struct Errors {
+  double el_deg = 0.0;
+  double az_deg = 0.0;
+};
+
+Errors errors(const estimate::AttitudeEstimate& e, const ScenarioStep& s) {
+  return {std::abs(e.boresight_el_rad - s.el_true_rad) / kDeg,
+          std::abs(estimate::wrap_pi(e.boresight_az_rad - s.az_true_rad)) / kDeg};
+}
+
+TEST(Mekf, RecoversAfterNinetyDegreePerSecondSpin) {
+  ScenarioConfig c;
+  c.imu.gyro_bias_dps = Eigen::Vector3d(0.3, -0.2, 0.4);
+  c.imu.gyro_scale_error = Eigen::Vector3d(0.02, -0.02, 0.02);  // within the ±3 % datasheet tolerance
+  // Azimuth joint: still 20 s, one turn at 90 °/s (4 s), then still.
+  c.az_joint_rad = [](double t) {
+    return t < 20.0 ? 0.0 : (t < 24.0 ? (t - 20.0) * 90.0 * kDeg : 2.0 * std::numbers::pi);
+  };
+  Scenario sc(c, fresh_seed("spin"));
+  estimate::Mekf f;
+  f.set_declination_rad(sc.declination_rad());
+  double sigma_heading_before = 0.0;
+  double sigma_heading_after_spin = 0.0;
+  double worst_el_during_spin = 0.0;
+  Errors final_err;
+  for (int i = 0; i < 200 * 50; ++i) {
+    const ScenarioStep s = sc.next();
+    f.update_imu(s.imu);
+    if (s.mag) {
+      f.update_mag(*s.mag, s.el_joint_rad);
+    }
+    const auto e = f.estimate();
+    if (i == 200 * 20 - 1) {
+      sigma_heading_before = e.sigma_heading_rad;
+      EXPECT_LT(errors(e, s).az_deg, 1.0);
+    }
+    if (s.t_s >= 20.0 && s.t_s < 24.0) {
+      worst_el_during_spin = std::max(worst_el_during_spin, errors(e, s).el_deg);
+    }
+    if (i == 200 * 24) {
+      sigma_heading_after_spin = e.sigma_heading_rad;
+    }
+    final_err = errors(e, s);
+  }
+  // The spin widens the heading covariance (gyro scale uncertainty × rate), then the references win.
+  EXPECT_GT(sigma_heading_after_spin, 3.0 * sigma_heading_before);
+  EXPECT_LT(worst_el_during_spin, 0.5);
+  EXPECT_LT(final_err.el_deg, 0.05);  // 26 s after the spin
+  EXPECT_LT(final_err.az_deg, 0.5);
+}
+
+TEST(Mekf, GyroBiasConvergesAfterStartOnSwingingPayload) {
+  ComparisonSetup setup = sway_setup();
+  setup.scenario.imu.gyro_bias_dps = Eigen::Vector3d(0.6, -0.4, 0.3);
+  setup.scenario.imu.gyro_bias_ramp_dps2.setZero();
+  Scenario sc(setup.scenario, fresh_seed("bias on swing"));
+  estimate::Mekf f;  // no start-up capture possible: starts from the ZRO prior (±20 °/s)
+  f.set_declination_rad(sc.declination_rad());
+  Eigen::Vector3d err_dps;
+  double sigma_dps = 0.0;
+  for (int i = 0; i < 200 * 150; ++i) {
+    const ScenarioStep s = sc.next();
+    f.update_imu(s.imu);
+    if (s.mag) {
+      f.update_mag(*s.mag, s.el_joint_rad);
+    }
+    err_dps = (f.estimate().gyro_bias_rps - s.gyro_bias_true_rps) / kDeg;
+    sigma_dps = f.estimate().gyro_bias_sigma_rps / kDeg;
+  }
+  std::cout << "bias error after 150 s of sway [deg/s]: " << err_dps.transpose() << " sigma " << sigma_dps
+            << "\n";
+  // From the ±20 °/s ZRO prior to within 0.1 °/s of truth on every axis (the injected bias is 0.6 °/s).
+  EXPECT_LT(err_dps.cwiseAbs().maxCoeff(), 0.1);
+  EXPECT_LT(sigma_dps, 0.1);
+}
+
+TEST(Mekf, RejectsAccelerometerAwayFromOneG) {
+  estimate::Mekf f;
+  ImuSample s;
+  s.accel_mps2 = {0.0, 0.0, -9.80665};
+  EXPECT_EQ(f.update_imu(s), estimate::ImuUpdate::initialised);
+  s.t_mono_ns = 5'000'000;
+  s.accel_mps2 = {0.0, 0.0, -1.2 * 9.80665};
+  EXPECT_EQ(f.update_imu(s), estimate::ImuUpdate::accel_rejected);
+  EXPECT_TRUE(f.estimate().accel_rejected);
+  EXPECT_EQ(f.estimate().accel_rejected_count, 1U);
+  s.t_mono_ns = 10'000'000;
+  s.accel_mps2 = {0.0, 0.0, -9.80665};
+  EXPECT_EQ(f.update_imu(s), estimate::ImuUpdate::ok);
+  s.t_mono_ns = 10'000'000;  // same time again: no propagation
+  EXPECT_EQ(f.update_imu(s), estimate::ImuUpdate::bad_dt);
+  MagSample m;
+  m.overflow = true;
+  EXPECT_EQ(f.update_mag(m, 0.0), estimate::MagUpdate::overflow);
+}
+
+TEST(Mekf, MountingRotationAndElevationJointAreApplied) {
+  // Chip mounted with its x along the frame's y, y along −x (a 90° turn about z), on a frame at 20°
+  // elevation with a 60° elevation joint on a 10°-rolled base: the estimate must not care.
+  ScenarioConfig c;
+  c.el_joint_deg = 60.0;
+  c.base_roll_rad = 10.0 * kDeg;
+  c.base_heading_rad = 70.0 * kDeg;
+  Scenario sc(c, fresh_seed("mounting"));
+  estimate::MekfConfig cfg;
+  const Eigen::Quaterniond q_chip_to_elev = estimate::rot_z(-90.0 * kDeg);
+  cfg.q_imu_chip_to_elev = q_chip_to_elev;
+  estimate::Mekf f(cfg);
+  f.set_declination_rad(sc.declination_rad());
+  ScenarioStep s;
+  for (int i = 0; i < 200 * 30; ++i) {
+    s = sc.next();
+    ImuSample chip = s.imu;
+    const Eigen::Vector3d a = q_chip_to_elev.conjugate() * estimate::to_eigen(s.imu.accel_mps2);
+    const Eigen::Vector3d g = q_chip_to_elev.conjugate() * estimate::to_eigen(s.imu.gyro_rps);
+    chip.accel_mps2 = {a.x(), a.y(), a.z()};
+    chip.gyro_rps = {g.x(), g.y(), g.z()};
+    f.update_imu(chip);
+    if (s.mag) {
+      f.update_mag(*s.mag, s.el_joint_rad);
+    }
+  }
+  const auto e = f.estimate();
+  EXPECT_TRUE(e.heading_valid);
+  const Eigen::AngleAxisd err(e.q_elev_to_ned.conjugate() * s.q_elev_to_ned_true);
+  EXPECT_LT(std::abs(err.angle()) / kDeg, 0.3);
+  EXPECT_LT(errors(e, s).az_deg, 0.3);  // tilt-compensated through a 60° joint on a rolled base
+}
+
+TEST(EstimatorFactory, SelectsByName) {
+  estimate::EstimatorKind kind{};
+  ASSERT_TRUE(estimate::parse_estimator_kind("paper", &kind));
+  EXPECT_EQ(kind, estimate::EstimatorKind::paper);
+  ASSERT_TRUE(estimate::parse_estimator_kind("ours", &kind));
+  EXPECT_FALSE(estimate::parse_estimator_kind("best", &kind));
+  auto e = estimate::make_estimator(estimate::EstimatorKind::ours, {}, {});
+  ASSERT_NE(e, nullptr);
+  ImuSample s;
+  s.accel_mps2 = {0.0, 0.0, -9.80665};
+  EXPECT_EQ(e->update_imu(s), estimate::ImuUpdate::initialised);
+}
+
+}  // namespace
+}  // namespace pointing::estimate_test

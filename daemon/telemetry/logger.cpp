@@ -184,8 +184,8 @@ void TelemetryLogger::handle_record(const TelemetryRecord& r, std::int64_t now_n
   append(r);
   if (file_bytes_ + buffer_.size() >= config_.rotate_bytes) {
     rotate(now_ns);  // checked per record, so a part overshoots rotate_bytes by at most one frame
-  } else if (buffer_.size() >= config_.write_chunk_bytes && !flush_buffer()) {
-    enter_degraded(now_ns, errno, "write");
+  } else if (buffer_.size() >= config_.write_chunk_bytes) {
+    if (const int err = flush_buffer(); err != 0) enter_degraded(now_ns, err, "write");
   }
 }
 
@@ -231,19 +231,16 @@ void TelemetryLogger::report_dropouts(std::int64_t now_ns) {
                fmt::format("dropped {} records", n));
 }
 
-bool TelemetryLogger::flush_buffer() {
-  if (buffer_.empty()) return true;
+int TelemetryLogger::flush_buffer() {
+  if (buffer_.empty()) return 0;
   const int err = io_->write_all(fd_, buffer_.data(), buffer_.size());
-  if (err != 0) {
-    errno = err;
-    return false;
-  }
+  if (err != 0) return err;
   local_.bytes_written += buffer_.size();
   local_.records_written += buffered_records_;
   file_bytes_ += buffer_.size();
   buffer_.clear();
   buffered_records_ = 0;
-  return true;
+  return 0;
 }
 
 void TelemetryLogger::sync_now(std::int64_t now_ns) {
@@ -254,8 +251,8 @@ void TelemetryLogger::sync_now(std::int64_t now_ns) {
   const std::uint32_t sync_seq = next_seq_;
   encode_frame(kSyncKind, sync_seq, payload, buffer_);
   last_sync_ns_ = now_ns;
-  if (!flush_buffer()) {
-    enter_degraded(now_ns, errno, "write");
+  if (const int err = flush_buffer(); err != 0) {
+    enter_degraded(now_ns, err, "write");
     return;
   }
   if (const int err = io_->datasync(fd_); err != 0) {

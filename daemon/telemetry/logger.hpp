@@ -71,7 +71,7 @@ class TelemetryLogger {
   void append_event(std::int64_t now_ns, EventCode code, Severity sev, std::int64_t value,
                     const std::string& text);
   void report_dropouts(std::int64_t now_ns);
-  bool flush_buffer();
+  int flush_buffer();  // 0 or errno
   void sync_now(std::int64_t now_ns);
   void rotate(std::int64_t now_ns);
   void open_next_file(std::int64_t now_ns);

@@ -182,7 +182,6 @@ std::optional<GpsFix> NmeaParser::decode_gga(const Fields& f, std::int64_t t_ns)
   }
   gga_mode_ = mode;
   gga_epoch_ = epoch_;
-  gga_has_altitude_ = alt_msl.has_value();
   return report(t_ns, mode, utc_valid);
 }
 

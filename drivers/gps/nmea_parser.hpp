@@ -87,7 +87,6 @@ class NmeaParser {
   std::int64_t gsa_epoch_ = -10;
   GpsFixMode gga_mode_ = GpsFixMode::none;  // mode GGA gave in gga_epoch_
   std::int64_t gga_epoch_ = -10;
-  bool gga_has_altitude_ = false;
 
   int gsv_expected_ = 0;  // GSV group bookkeeping
   int gsv_next_ = 1;

@@ -5,9 +5,9 @@ target_link_libraries(pointing_eval_step PUBLIC pointing_options pointing_contro
 add_executable(pointing-eval main.cpp)
 target_link_libraries(pointing-eval PRIVATE pointing_options pointing_eval_step nlohmann_json::nlohmann_json)
 
-# The fusion evaluation belongs to the estimate engineer; compile it in only once it has landed.
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fusion_eval.cpp AND TARGET pointing_estimate AND TARGET pointing_sensor_models)
-  target_sources(pointing-eval PRIVATE fusion_eval.cpp)
-  target_link_libraries(pointing-eval PRIVATE pointing_estimate pointing_sensor_models)
+# The fusion evaluation belongs to the estimate engineer: tests/estimate builds tests/eval/fusion_eval.cpp
+# with its scenarios into pointing_fusion_eval. Link it only once it exists, so this target never waits.
+if(TARGET pointing_fusion_eval AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fusion_eval.hpp)
+  target_link_libraries(pointing-eval PRIVATE pointing_fusion_eval)
   target_compile_definitions(pointing-eval PRIVATE POINTING_EVAL_HAVE_FUSION=1)
 endif()

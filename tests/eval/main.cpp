@@ -2,6 +2,7 @@
 //   pointing-eval step                 controller step metrics, ours beside the paper's
 //   pointing-eval fusion [--seed N]    estimator jitter (built when tests/eval/fusion_eval.cpp exists)
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
@@ -16,11 +17,11 @@
 
 namespace {
 
-nlohmann::json number_or_null(double v) {
-  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+nlohmann::ordered_json number_or_null(double v) {
+  return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(nullptr);
 }
 
-nlohmann::json to_json(const pointing::eval::StepMetrics& m) {
+nlohmann::ordered_json to_json(const pointing::eval::StepMetrics& m) {
   return {{"rise_s", number_or_null(m.rise_s)},
           {"settling_s", number_or_null(m.settling_s)},
           {"overshoot_pct", number_or_null(m.overshoot_pct)},
@@ -35,11 +36,12 @@ int run_step() {
   std::printf("1 rad step at %.0f Hz (1 sample computation delay + ZOH)\n", cfg.loop_rate_hz);
   std::printf("%-9s %-14s %8s %10s %9s %12s %-8s %s\n", "plant", "controller", "rise_s", "settle_s", "OS_%",
               "ss_err_rad", "stable", "note");
-  nlohmann::json out = {{"paper_tf", nlohmann::json::object()}, {"servo", nlohmann::json::object()}};
+  nlohmann::ordered_json out = {{"paper_tf", nlohmann::ordered_json::object()},
+                                {"servo", nlohmann::ordered_json::object()}};
   for (const StepCase& c : cases) {
     const auto& m = c.metrics;
     std::printf("%-9s %-14s %8.3f %10.3f %9.2f %12.2e %-8s %s\n", c.plant.c_str(), c.controller.c_str(),
-                m.rise_s, m.settling_s, m.overshoot_pct, m.ss_error_rad, m.stable ? "yes" : "UNSTABLE",
+                m.rise_s, m.settling_s, m.overshoot_pct, m.ss_error_rad, m.stable ? "yes" : "NO",
                 c.note.c_str());
     if (c.controller == "ours" || c.controller == "paper") {
       out[c.plant][c.controller] = to_json(m);
@@ -58,14 +60,17 @@ int main(int argc, char** argv) {
   }
   if (verb == "fusion") {
 #ifdef POINTING_EVAL_HAVE_FUSION
-    unsigned seed = 1;
+    std::uint64_t seed = 1;
     for (int i = 2; i + 1 < argc; ++i) {
-      if (std::string(argv[i]) == "--seed")
-        seed = static_cast<unsigned>(std::strtoul(argv[i + 1], nullptr, 10));
+      if (std::string(argv[i]) == "--seed") {
+        seed = std::strtoull(argv[i + 1], nullptr, 10);
+      }
     }
-    return pointing::eval::run_fusion_eval(seed, std::cout);
+    const nlohmann::json result = pointing::eval::run_fusion_eval(seed, std::cout);
+    std::cout << result.dump() << std::endl;  // the JSON object comes last (DESIGN.md contracts)
+    return 0;
 #else
-    std::cerr << "pointing-eval: fusion evaluation not built (tests/eval/fusion_eval.cpp missing)\n";
+    std::cerr << "pointing-eval: fusion evaluation not built (pointing_fusion_eval missing)\n";
     return 2;
 #endif
   }

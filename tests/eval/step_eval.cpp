@@ -149,13 +149,14 @@ std::vector<StepCase> run_step_eval(const StepEvalConfig& cfg) {
   std::vector<StepCase> cases;
   cases.push_back(
       {"paper_tf", "ours", "2-DOF I-PD (CONTROL.md §3 A-2DOF), no actuator limit", run_paper_tf_ours(cfg)});
-  cases.push_back({"paper_tf", "paper", "PID(2,1,2) forward path, ideal D", run_paper_tf_paper(cfg)});
+  cases.push_back({"paper_tf", "paper", "PID(2,1,2) forward path, ideal D: diverges (RHP poles)",
+                   run_paper_tf_paper(cfg)});
   const char* drive_name[] = {"velocity", "position", "pwm"};
   cases.push_back({"servo", "ours",
                    std::string("MX-28 12 V, drive=") + drive_name[static_cast<int>(cfg.servo_drive)],
                    run_servo_ours(cfg, cfg.servo_drive)});
-  cases.push_back(
-      {"servo", "paper", "PID(2,1,2) → goal position, MX-28 factory position loop", run_servo_paper(cfg)});
+  cases.push_back({"servo", "paper", "PID(2,1,2) → goal position; limit cycle: Kd on the 0.044° encoder step",
+                   run_servo_paper(cfg)});
   for (AzDrive d : {AzDrive::velocity, AzDrive::position, AzDrive::pwm}) {
     if (d != cfg.servo_drive) {
       cases.push_back({"servo", std::string("ours/") + drive_name[static_cast<int>(d)],

@@ -1,0 +1,66 @@
+// CTL-19: per-axis laws (daemon/control/axis_controller.hpp): limits, slew, lead, predictor.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "daemon/control/axis_controller.hpp"
+
+namespace pointing::control {
+namespace {
+
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+constexpr double kDt = 0.005;
+
+TEST(ElAxis, ClampsToTravelAndSlews) {
+  ElAxisController el;
+  el.reset(10.0 * kDeg);
+  const double max_step = el.config().max_rate_rps * kDt;
+  double last = 10.0 * kDeg;
+  for (int k = 0; k < 400; ++k) {
+    const double cmd = el.step(120.0 * kDeg, 0.0, 0.0, kDt);
+    EXPECT_LE(cmd - last, max_step + 1e-12);
+    last = cmd;
+  }
+  EXPECT_NEAR(last, 85.0 * kDeg, 1e-12);
+  for (int k = 0; k < 400; ++k) last = el.step(-5.0 * kDeg, 0.0, 0.0, kDt);
+  EXPECT_NEAR(last, 0.0, 1e-12);
+}
+
+TEST(ElAxis, IntegralTrimIsBounded) {
+  ElAxisConfig cfg;
+  cfg.trim_ki_per_s = 1.0;
+  ElAxisController el(cfg);
+  el.reset(30.0 * kDeg);
+  for (int k = 0; k < 10000; ++k) el.step(30.0 * kDeg, 0.0, 1.0 * kDeg, kDt);
+  EXPECT_NEAR(el.trim_rad(), cfg.trim_limit_rad, 1e-12);
+}
+
+TEST(AzAxis, PositionDriveLeadsByRateOverLoopGain) {
+  AzAxisController az;  // default: position drive
+  az.reset(0.0);
+  const AzAxisOutput out = az.step({1.0, 0.2, 0.9, 0.2}, kDt);
+  EXPECT_EQ(out.drive, AzDrive::position);
+  EXPECT_NEAR(out.joint_rad, 1.0 + 0.2 / 27.6, 1e-12);
+}
+
+TEST(AzAxis, VelocityDriveSaturatesAtNoLoadSpeed) {
+  AzAxisConfig cfg;
+  cfg.drive = AzDrive::velocity;
+  AzAxisController az(cfg);
+  az.reset(0.0);
+  double rate = 0.0;
+  for (int k = 0; k < 200; ++k) rate = az.step({3.0, 0.0, 0.0, 0.0}, kDt).joint_rate_rps;
+  EXPECT_NEAR(rate, 2.83, 1e-12);  // 12 V no-load speed at the gimbal
+}
+
+TEST(ElPredictor, FollowsCommandsRateLimited) {
+  ElServoPredictor p;
+  p.reset(0.0);
+  p.step(60.0 * kDeg, kDt);
+  EXPECT_LE(p.joint_rad(), (60.0 / 0.13) * kDeg * kDt + 1e-12);
+  for (int k = 0; k < 200; ++k) p.step(60.0 * kDeg, kDt);
+  EXPECT_NEAR(p.joint_rad(), 60.0 * kDeg, 1e-9);
+}
+
+}  // namespace
+}  // namespace pointing::control

@@ -2,9 +2,17 @@
 add_library(pointing_options INTERFACE)
 target_compile_options(pointing_options INTERFACE
   -Wall -Wextra -Wpedantic -Werror -Wshadow -Wnon-virtual-dtor -Wold-style-cast -Wcast-align
-  -Woverloaded-virtual -Wnull-dereference -Wformat=2 -Wimplicit-fallthrough)
+  -Woverloaded-virtual -Wformat=2 -Wimplicit-fallthrough)
 target_include_directories(pointing_options INTERFACE ${CMAKE_SOURCE_DIR})
 target_compile_features(pointing_options INTERFACE cxx_std_20)
+# GCC 12 at -O2/-O3 raises false -Wnull-dereference inside Boost.Asio 1.74 (scheduler.ipp), so that
+# warning is not in the set above.
+if(POINTING_BUILD_FUZZERS)
+  # Instrument every library for coverage, so the fuzzers see the code they call (the fuzzer
+  # binaries themselves add -fsanitize=fuzzer for libFuzzer's main).
+  target_compile_options(pointing_options INTERFACE -fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
+  target_link_options(pointing_options INTERFACE -fsanitize=address,undefined)
+endif()
 if(POINTING_SANITIZE)
   target_compile_options(pointing_options INTERFACE -fsanitize=${POINTING_SANITIZE} -fno-omit-frame-pointer
                                                     -fno-sanitize-recover=all)

@@ -23,15 +23,24 @@ nlohmann::json summary_us(const PercentileSummary& s) {
 }
 }  // namespace
 
+namespace {
+config::DaemonConfig with_paths(config::DaemonConfig c) {
+  c.telemetry.dir = c.daemon.log_dir;  // --log-dir may have overridden it after parsing
+  return c;
+}
+}  // namespace
+
 Daemon::Daemon(config::DaemonConfig config)
-    : config_(std::move(config)),
+    : config_(with_paths(std::move(config))),
       signals_(io_),
       watchdog_timer_(io_),
       status_line_timer_(io_),
       queues_(std::make_unique<PipelineQueues>()),
-      pipeline_(std::make_unique<Pipeline>(*queues_)),
-      rt_loop_(RtLoopSettings{config_.daemon.loop_rate_hz, config_.daemon.rt_priority, config_.daemon.rt_cpu}),
+      logger_(config_.telemetry),
+      sky_(io_, config_.sky),
       devices_(io_, config_.devices, *queues_),
+      pipeline_(std::make_unique<Pipeline>(*queues_, config_, &sky_.published(), &logger_)),
+      rt_loop_(RtLoopSettings{config_.daemon.loop_rate_hz, config_.daemon.rt_priority, config_.daemon.rt_cpu}),
       status_server_(io_, status::StatusServerSettings{config_.daemon.socket_path, config_.daemon.socket_mode,
                                                        config_.daemon.max_clients, 4096,
                                                        config_.daemon.client_idle_timeout_s}) {}
@@ -51,8 +60,13 @@ nlohmann::json Daemon::status_json() {
   j["config_file"] = config_.source_file;
   j["algorithms"] = config_.daemon.algorithms == config::Algorithms::paper ? "paper" : "ours";
   j["state"] = have ? json(s.state) : json();
-  j["time_source"] = nullptr;
-  j["gps_fix"] = nullptr;
+  j["sky"] = sky_.status();
+  j["time_source"] = j["sky"]["utc_source"];
+  j["gps_fix"] = sky_.last_fix_json();
+  j["calibration"] = have ? json{{"gyro_bias_captured", s.gyro_bias_captured},
+                                 {"gyro_bias_capture_active", s.bias_capture_active},
+                                 {"gyro_bias_dps", number_or_null(s.gyro_bias_dps)}}
+                          : json();
   j["attitude"] = have ? json{{"boresight_az_deg", number_or_null(s.boresight_az_deg)},
                               {"boresight_el_deg", number_or_null(s.boresight_el_deg)},
                               {"base_tilt_deg", number_or_null(s.base_tilt_deg)},
@@ -104,6 +118,16 @@ nlohmann::json Daemon::status_json() {
                              {"clients", c.clients}};
   j["faults"] = faults;
   j["devices"] = devices_.status();
+  {
+    const auto ts = logger_.stats();
+    j["telemetry"] = {{"dir", config_.telemetry.dir},          {"current_file", ts.current_file},
+                      {"records_written", ts.records_written}, {"records_dropped", ts.records_dropped},
+                      {"records_discarded", ts.records_discarded}, {"bytes_written", ts.bytes_written},
+                      {"files_created", ts.files_created},     {"files_deleted", ts.files_deleted},
+                      {"syncs", ts.syncs},                     {"io_errors", ts.io_errors},
+                      {"degraded", ts.degraded},               {"last_error", ts.last_error.empty() ? json() : json(ts.last_error)},
+                      {"free_bytes", ts.free_bytes},           {"logger_cpu_s", static_cast<double>(ts.logger_cpu_ns) / 1e9}};
+  }
   j["samples"] = have ? json{{"imu", s.imu_samples}, {"mag", s.mag_samples}, {"gps", s.gps_fixes},
                              {"servo", s.servo_states}, {"operator_commands", s.operator_commands}}
                       : json();
@@ -118,15 +142,21 @@ void Daemon::register_commands() {
     if (!queues_->commands.push(cmd)) throw std::invalid_argument("command queue full; try again");
     return nlohmann::json{{"ok", true}};
   };
-  status_server_.add_command("stow", [push](const nlohmann::json&) { return push({OperatorCommandKind::stow}); });
+  status_server_.add_command("stow", [this, push](const nlohmann::json&) {
+    sky_.set_stow(true);
+    return push({OperatorCommandKind::stow});
+  });
   status_server_.add_command("hold", [push](const nlohmann::json&) { return push({OperatorCommandKind::hold}); });
-  status_server_.add_command("resume", [push](const nlohmann::json&) { return push({OperatorCommandKind::resume}); });
+  status_server_.add_command("resume", [this, push](const nlohmann::json&) {
+    sky_.clear_override();  // back to the observing plan
+    return push({OperatorCommandKind::resume});
+  });
   status_server_.add_command("calibrate", [push](const nlohmann::json& r) {
     const std::string what = r.value("sensor", std::string("magnetometer"));
     if (what != "magnetometer") throw std::invalid_argument("calibrate: \"sensor\" must be \"magnetometer\"");
     return push({OperatorCommandKind::calibrate_magnetometer});
   });
-  status_server_.add_command("target", [push](const nlohmann::json& r) {
+  status_server_.add_command("target", [this, push](const nlohmann::json& r) {
     auto az = r.find("az_deg"), el = r.find("el_deg");
     if (az == r.end() || el == r.end() || !az->is_number() || !el->is_number()) {
       throw std::invalid_argument("target: needs numbers \"az_deg\" (0..360) and \"el_deg\" (0..85)");
@@ -138,7 +168,9 @@ void Daemon::register_commands() {
     OperatorCommand cmd{OperatorCommandKind::target_azel};
     cmd.az_deg = a;
     cmd.el_deg = e;
-    return push(cmd);
+    auto reply = push(cmd);
+    sky_.set_override_azel(a, e);
+    return reply;
   });
 }
 
@@ -150,6 +182,7 @@ void Daemon::install_signals() {
     if (ec) return;
     if (sig == SIGHUP) {
       spdlog::info("SIGHUP: reopening log files");
+      logger_.reopen();
       install_signals();
       return;
     }
@@ -210,6 +243,12 @@ int Daemon::run() {
     if (!memory_lock_refusal_.empty()) spdlog::warn("{}", memory_lock_refusal_);
   }
   register_commands();
+  if (auto r = logger_.start(); !r) {
+    spdlog::error("telemetry: {}", r.error());
+    return 1;
+  }
+  sky_.start();
+  devices_.set_gps_listener([this](const GpsFix& fix) { sky_.on_gps_fix(fix); });
   const auto device_problems = devices_.start();  // each already logged, naming device, bus, address
   if (auto r = status_server_.start(); !r) {
     spdlog::error("{}", r.error());
@@ -234,7 +273,9 @@ int Daemon::run() {
   spdlog::info("status socket {}", status_server_.path());
   io_.run();
   rt_loop_.stop();
+  sky_.stop();
   for (const auto& problem : devices_.safe_stop()) spdlog::error("safe stop: {}", problem);
+  logger_.stop();  // drains the queue, writes and syncs the rest
   spdlog::info("stopped");
   return exit_code_;
 }

@@ -12,6 +12,8 @@
 #include "daemon/app/pipeline.hpp"
 #include "daemon/app/rt_loop.hpp"
 #include "daemon/app/sd_notify.hpp"
+#include "daemon/app/sky_service.hpp"
+#include "daemon/telemetry/logger.hpp"
 #include "daemon/config/daemon_config.hpp"
 #include "daemon/status/status_server.hpp"
 
@@ -39,9 +41,11 @@ class Daemon {
   boost::asio::steady_timer status_line_timer_;
   SdNotifier notifier_;
   std::unique_ptr<PipelineQueues> queues_;
+  telemetry::TelemetryLogger logger_;
+  SkyService sky_;
+  Devices devices_;
   std::unique_ptr<Pipeline> pipeline_;
   RtLoop rt_loop_;
-  Devices devices_;
   status::StatusServer status_server_;
   std::int64_t start_mono_ns_ = 0;
   std::uint64_t last_heartbeat_ = 0;

@@ -109,7 +109,10 @@ std::vector<std::string> Devices::start() {
   }
 
   if (config_.gps_enabled) {
-    gps_ = drivers::gps::make_gps_source(io_, config_.gps, [this](const GpsFix& fix) { q_.gps.push(fix); });
+    gps_ = drivers::gps::make_gps_source(io_, config_.gps, [this](const GpsFix& fix) {
+      q_.gps.push(fix);
+      if (gps_listener_) gps_listener_(fix);
+    });
     gps_->start();
   }
 

@@ -7,6 +7,7 @@
 // that appears later is picked up without a restart.
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/steady_timer.hpp>
+#include <functional>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -50,6 +51,8 @@ class Devices {
   // The I2C chips' sample rate actually configured (for the estimator), 0 if no IMU.
   double imu_rate_hz() const;
   bool inhibited() const { return inhibited_; }
+  // Called on the I/O thread for every GPS report (besides the push to the RT inbox).
+  void set_gps_listener(std::function<void(const GpsFix&)> listener) { gps_listener_ = std::move(listener); }
 
  private:
   void arm_tick();
@@ -90,6 +93,7 @@ class Devices {
   std::uint64_t pwm_errors_ = 0;
 
   std::unique_ptr<drivers::gps::GpsSource> gps_;
+  std::function<void(const GpsFix&)> gps_listener_;
   std::unique_ptr<drivers::gpio::OutputLine> led_line_;
   std::unique_ptr<drivers::gpio::InputLine> inhibit_line_;
   bool inhibited_ = false;

@@ -1,24 +1,328 @@
 #include "daemon/app/pipeline.hpp"
 
+#include <cmath>
 #include <cstring>
+
+#include "daemon/common/mono_clock.hpp"
+#include "daemon/estimate/estimator_factory.hpp"
+#include "daemon/telemetry/logger.hpp"
 
 namespace pointing::app {
 
+namespace {
+constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
+// Gyro-bias capture gives up after this long without a still window (a reboot on a swinging
+// gondola): the filter's bias states converge on their own (issue 5 item 1).
+constexpr std::int64_t kBiasCaptureGiveUpNs = 30'000'000'000;
+
+float deg(double rad) { return static_cast<float>(rad * kRadToDeg); }
+double wrap_pi(double a) { return std::remainder(a, 2.0 * 3.14159265358979323846); }
+
+void copy_text(char* dst, std::size_t n, const char* src) {
+  std::memset(dst, 0, n);
+  std::strncpy(dst, src, n - 1);
+}
+}  // namespace
+
+Pipeline::Pipeline(PipelineQueues& queues, const config::DaemonConfig& config, const Seqlock<SkySnapshot>* sky,
+                   telemetry::TelemetryLogger* logger)
+    : q_(queues),
+      paper_(config.daemon.algorithms == config::Algorithms::paper),
+      controller_([&] {
+        auto c = config.control;
+        c.baseline = config.daemon.algorithms == config::Algorithms::paper ? control::Baseline::paper
+                                                                           : control::Baseline::ours;
+        c.loop_rate_hz = config.daemon.loop_rate_hz;
+        return c;
+      }()),
+      sky_source_(sky),
+      logger_(logger) {
+  auto paper_cfg = config.estimate.paper;
+  paper_cfg.declination_rad = config.sky.paper_declination_deg / kRadToDeg;
+  estimator_ = estimate::make_estimator(paper_ ? estimate::EstimatorKind::paper : estimate::EstimatorKind::ours,
+                                        config.estimate.ours, paper_cfg);
+  q_imu_chip_to_elev_ = paper_ ? paper_cfg.q_imu_chip_to_elev : config.estimate.ours.q_imu_chip_to_elev;
+  if (!paper_ && config.estimate.startup_gyro_capture) {
+    estimate::GyroBiasCaptureConfig bc;
+    bc.q_imu_chip_to_elev = q_imu_chip_to_elev_;
+    bias_capture_ = std::make_unique<estimate::GyroBiasCapture>(bc);
+    bias_capture_active_ = true;
+  }
+  controller_.reset(config.control.stow_el_rad);
+  el_joint_est_rad_ = config.control.stow_el_rad;
+}
+
+Pipeline::~Pipeline() = default;
+
+std::int64_t Pipeline::utc_now(std::int64_t t_mono_ns) const noexcept {
+  return have_sky_ ? sky_.utc_at(t_mono_ns) : 0;
+}
+
+void Pipeline::refresh_sky() noexcept {
+  if (!sky_source_) return;
+  const std::uint64_t v = sky_source_->version();
+  if (v == sky_version_) return;
+  SkySnapshot s;
+  if (sky_source_->load(s)) {
+    sky_ = s;
+    have_sky_ = true;
+    sky_version_ = v;
+    if (!paper_ && sky_.declination_valid) estimator_->set_declination_rad(sky_.declination_rad);
+  }
+}
+
+void Pipeline::drain_commands() noexcept {
+  OperatorCommand cmd;
+  while (q_.commands.pop(cmd)) {
+    ++snap_.operator_commands;
+    switch (cmd.kind) {
+      case OperatorCommandKind::stow: pending_command_.stow = true; break;
+      case OperatorCommandKind::hold: hold_requested_ = true; break;
+      case OperatorCommandKind::resume:
+        hold_requested_ = false;
+        pending_command_.stow = false;
+        pending_command_.clear_fault = true;
+        break;
+      case OperatorCommandKind::calibrate_magnetometer:
+        pending_command_.calibrate = control::CalibrationKind::mag_spin;
+        break;
+      case OperatorCommandKind::target_azel:
+        pending_command_.stow = false;  // the sky service carries the new target
+        break;
+    }
+  }
+}
+
+void Pipeline::drain_samples(std::int64_t utc_offset_ns) noexcept {
+  const auto utc_source = static_cast<std::uint8_t>(
+      !have_sky_ ? telemetry::UtcSource::none
+                 : (sky_.utc_source == sky::UtcSource::system_clock_fallback ? telemetry::UtcSource::system_clock
+                                                                             : telemetry::UtcSource::gps));
+  auto utc_of = [&](std::int64_t t) { return have_sky_ ? t + utc_offset_ns : 0; };
+
+  GpsFix fix;
+  while (q_.gps.pop(fix)) {
+    ++snap_.gps_fixes;
+    if (logger_) {
+      telemetry::GpsRecord r;
+      r.t_mono_ns = fix.t_mono_ns;
+      r.utc_ns = utc_of(fix.t_mono_ns);
+      r.fix_utc_ns = fix.utc_unix_ns;
+      r.last_fix_mono_ns = fix.last_fix_mono_ns;
+      r.lat_deg = fix.lat_deg;
+      r.lon_deg = fix.lon_deg;
+      r.height_hae_m = fix.height_hae_m;
+      r.height_msl_m = fix.height_msl_m;
+      r.speed_mps = fix.speed_mps;
+      r.track_deg = fix.track_deg;
+      r.hdop = fix.hdop;
+      r.fix_mode = static_cast<std::uint8_t>(fix.mode);
+      r.source = static_cast<std::uint8_t>(fix.source);
+      r.fix_utc_valid = fix.utc_valid;
+      r.position_valid = fix.position_valid;
+      r.satellites_used = fix.satellites_used;
+      r.utc_source = utc_source;
+      logger_->log(r);
+    }
+  }
+  AzServoState az;
+  while (q_.az_state.pop(az)) {
+    ++snap_.servo_states;
+    az_state_ = az;
+    have_az_state_ = true;
+    if (logger_) {
+      telemetry::ServoRecord r;
+      r.t_mono_ns = az.t_mono_ns;
+      r.utc_ns = utc_of(az.t_mono_ns);
+      r.round_trip_ns = az.round_trip_ns;
+      r.joint_rad = az.joint_rad;
+      r.joint_rate_rps = az.joint_rate_rps;
+      r.load_frac = az.load_frac;
+      r.voltage_v = az.voltage_v;
+      r.temp_c = az.temp_c;
+      r.error_bits = az.error_bits;
+      r.utc_source = utc_source;
+      logger_->log(r);
+    }
+  }
+  ImuSample imu;
+  while (q_.imu.pop(imu)) {
+    ++snap_.imu_samples;
+    estimator_->update_imu(imu);
+    last_imu_ = imu;
+    have_imu_ = true;
+    newest_sample_ns_ = std::max(newest_sample_ns_, imu.t_mono_ns);
+    if (bias_capture_active_) {
+      if (bias_capture_->add_imu(imu) == estimate::CaptureStatus::done) {
+        if (auto b = bias_capture_->result()) {
+          static_cast<estimate::Mekf*>(estimator_.get())->set_gyro_bias(b->bias_rps, b->sigma_rps);
+          snap_.gyro_bias_captured = true;
+        }
+        bias_capture_active_ = false;
+      } else if (imu.t_mono_ns - snap_.start_mono_ns > kBiasCaptureGiveUpNs) {
+        bias_capture_active_ = false;
+      }
+    }
+    if (logger_) {
+      telemetry::ImuRecord r;
+      r.t_mono_ns = imu.t_mono_ns;
+      r.utc_ns = utc_of(imu.t_mono_ns);
+      r.accel_mps2 = imu.accel_mps2;
+      r.gyro_rps = imu.gyro_rps;
+      r.temp_c = imu.temp_c;
+      r.utc_source = utc_source;
+      logger_->log(r);
+    }
+  }
+  MagSample mag;
+  while (q_.mag.pop(mag)) {
+    ++snap_.mag_samples;
+    if (mag.sensor == MagSensor::hmc5883l) {
+      estimator_->update_mag(mag, el_joint_est_rad_);
+      if (bias_capture_active_) bias_capture_->add_mag(mag);
+    }
+    newest_sample_ns_ = std::max(newest_sample_ns_, mag.t_mono_ns);
+    if (logger_) {
+      telemetry::MagRecord r;
+      r.t_mono_ns = mag.t_mono_ns;
+      r.utc_ns = utc_of(mag.t_mono_ns);
+      r.field_ut = mag.field_ut;
+      r.sensor = static_cast<std::uint8_t>(mag.sensor);
+      r.overflow = mag.overflow;
+      r.utc_source = utc_source;
+      logger_->log(r);
+    }
+  }
+  IoEvent ev;
+  while (q_.events.pop(ev)) {
+    if (logger_) {
+      telemetry::EventRecord r;
+      r.t_mono_ns = ev.t_mono_ns;
+      r.utc_ns = utc_of(ev.t_mono_ns);
+      r.code = ev.code;
+      r.value = ev.value;
+      r.utc_source = utc_source;
+      std::memcpy(r.text.data(), ev.text, std::min(sizeof(ev.text), r.text.size()));
+      logger_->log(r);
+    }
+  }
+}
+
 std::int64_t Pipeline::tick(const TickInfo& info) noexcept {
+  if (snap_.start_mono_ns == 0) snap_.start_mono_ns = info.t_wake_ns;
   snap_.t_mono_ns = info.t_wake_ns;
   snap_.tick = info.tick;
-  OperatorCommand cmd;
-  while (q_.commands.pop(cmd)) ++snap_.operator_commands;
-  ImuSample imu;
-  while (q_.imu.pop(imu)) ++snap_.imu_samples;
-  MagSample mag;
-  while (q_.mag.pop(mag)) ++snap_.mag_samples;
-  GpsFix fix;
-  while (q_.gps.pop(fix)) ++snap_.gps_fixes;
-  AzServoState az;
-  while (q_.az_state.pop(az)) ++snap_.servo_states;
+  refresh_sky();
+  const std::int64_t utc_ns = utc_now(info.t_wake_ns);
+  drain_commands();
+  drain_samples(utc_ns - info.t_wake_ns);
+
+  const estimate::AttitudeEstimate est = estimator_->estimate();
+  control::ControlInputs in;
+  in.t_mono_ns = info.t_wake_ns;
+  in.attitude.valid = est.initialised && have_imu_;
+  in.attitude.q_elev_to_ned = est.q_elev_to_ned;
+  if (have_imu_) {
+    const Eigen::Vector3d gyro(last_imu_.gyro_rps[0], last_imu_.gyro_rps[1], last_imu_.gyro_rps[2]);
+    in.attitude.gyro_elev_rps = q_imu_chip_to_elev_ * gyro - est.gyro_bias_rps;
+  }
+  in.az_servo = az_state_;
+  in.az_servo_ok = have_az_state_ && info.t_wake_ns - az_state_.t_mono_ns < az_state_stale_after_ns_;
+  sky::ObservedPlace place{};
+  bool target_ok = false;
+  if (have_sky_ && sky_.target_valid) {
+    auto p = sky_.tracker.propagate(utc_ns);
+    if (p) {
+      place = *p;
+      target_ok = true;
+    }
+  }
+  constexpr double kDegToRad = 1.0 / kRadToDeg;
+  in.target.valid = target_ok;
+  in.target.azel = {place.az_deg * kDegToRad, place.el_deg * kDegToRad};
+  in.target.sky_rates_rps = {place.az_rate_dps * kDegToRad, place.el_rate_dps * kDegToRad};
+  in.command = pending_command_;
+  in.command.stow = pending_command_.stow || (have_sky_ && sky_.stow);
+  in.command.sensor_fault = hold_requested_;  // an operator hold freezes the joints like a fault hold
+  const control::ControlOutputs out = controller_.step(in);
+  pending_command_.calibrate = control::CalibrationKind::none;
+  pending_command_.clear_fault = false;
+  el_joint_est_rad_ = out.el_joint_est_rad;
+
+  control::ControlOutputs sent = out;
+  sent.az.t_mono_ns = mono_now_ns();
+  sent.el.t_mono_ns = sent.az.t_mono_ns;
+  q_.az_commands.push(sent.az);
+  q_.el_commands.push(sent.el);
+  const std::int64_t latency_ns = newest_sample_ns_ > 0 ? sent.az.t_mono_ns - newest_sample_ns_ : 0;
+
+  // Status snapshot.
+  copy_text(snap_.state, sizeof(snap_.state), control::to_string(out.mode));
+  snap_.boresight_az_deg = in.attitude.valid ? est.boresight_az_rad * kRadToDeg : kNotProduced;
+  snap_.boresight_el_deg = in.attitude.valid ? est.boresight_el_rad * kRadToDeg : kNotProduced;
+  snap_.sigma_heading_deg = std::isfinite(est.sigma_heading_rad) ? est.sigma_heading_rad * kRadToDeg : kNotProduced;
+  snap_.sigma_tilt_deg = std::isfinite(est.sigma_tilt_rad) ? est.sigma_tilt_rad * kRadToDeg : kNotProduced;
+  snap_.heading_valid = est.heading_valid;
+  snap_.declination_deg = paper_ ? kNotProduced
+                                 : (have_sky_ && sky_.declination_valid ? sky_.declination_rad * kRadToDeg : kNotProduced);
+  snap_.gyro_bias_dps = est.gyro_bias_rps.norm() * kRadToDeg;
+  copy_text(snap_.target_name, sizeof(snap_.target_name), have_sky_ ? sky_.target_name : "");
+  snap_.target_az_deg = target_ok ? place.az_deg : kNotProduced;
+  snap_.target_el_deg = target_ok ? place.el_deg : kNotProduced;
+  snap_.target_az_rate_dps = target_ok ? place.az_rate_dps : kNotProduced;
+  snap_.target_el_rate_dps = target_ok ? place.el_rate_dps : kNotProduced;
+  snap_.error_deg = (target_ok && in.attitude.valid) ? out.pointing_error_rad * kRadToDeg : kNotProduced;
+  snap_.az_joint_deg = have_az_state_ ? az_state_.joint_rad * kRadToDeg : kNotProduced;
+  snap_.el_joint_deg = out.el_joint_est_rad * kRadToDeg;
+  snap_.az_command_rate_dps = out.az.joint_rate_rps * kRadToDeg;
+  snap_.el_command_deg = out.el.joint_deg;
+  snap_.utc_ns = utc_ns;
+  snap_.bias_capture_active = bias_capture_active_;
   published_.store(snap_);
-  return 0;
+
+  log_tick(info, out, latency_ns, utc_ns);
+  return latency_ns;
+}
+
+void Pipeline::log_tick(const TickInfo& info, const control::ControlOutputs& out, std::int64_t latency_ns,
+                        std::int64_t utc_ns) noexcept {
+  if (!logger_) return;
+  const estimate::AttitudeEstimate est = estimator_->estimate();
+  telemetry::TickRecord r;
+  r.t_mono_ns = info.t_wake_ns;
+  r.utc_ns = utc_ns;
+  r.tick = info.tick;
+  r.period_ns = last_wake_ns_ ? info.t_wake_ns - last_wake_ns_ : 0;
+  last_wake_ns_ = info.t_wake_ns;
+  r.compute_ns = mono_now_ns() - info.t_wake_ns;
+  r.latency_ns = latency_ns;
+  r.att_az_deg = deg(est.boresight_az_rad);
+  r.att_el_deg = deg(est.boresight_el_rad);
+  r.att_az_sigma_deg = deg(est.sigma_heading_rad);
+  r.att_el_sigma_deg = deg(est.sigma_tilt_rad);
+  r.target_az_deg = static_cast<float>(snap_.target_az_deg);
+  r.target_el_deg = static_cast<float>(snap_.target_el_deg);
+  r.target_az_rate_dps = static_cast<float>(snap_.target_az_rate_dps);
+  r.target_el_rate_dps = static_cast<float>(snap_.target_el_rate_dps);
+  if (std::isfinite(snap_.target_az_deg)) {
+    r.err_az_deg = deg(wrap_pi(snap_.target_az_deg / kRadToDeg - est.boresight_az_rad));
+    r.err_el_deg = static_cast<float>(snap_.target_el_deg - est.boresight_el_rad * kRadToDeg);
+  }
+  r.err_total_deg = static_cast<float>(snap_.error_deg);
+  r.az_cmd_rate_dps = deg(out.az.joint_rate_rps);
+  r.az_cmd_deg = deg(out.az.joint_rad);
+  r.el_cmd_deg = static_cast<float>(out.el.joint_deg);
+  r.az_joint_deg = static_cast<float>(snap_.az_joint_deg);
+  r.el_joint_deg = deg(out.el_joint_est_rad);
+  r.mode = static_cast<std::uint8_t>(out.mode);
+  r.state = static_cast<std::uint8_t>(out.reach);
+  r.az_cmd_mode = static_cast<std::uint8_t>(out.az.mode);
+  r.el_cmd_enable = out.el.enable;
+  r.utc_source = static_cast<std::uint8_t>(
+      !have_sky_ ? telemetry::UtcSource::none
+                 : (sky_.utc_source == sky::UtcSource::system_clock_fallback ? telemetry::UtcSource::system_clock
+                                                                             : telemetry::UtcSource::gps));
+  logger_->log(r);
 }
 
 }  // namespace pointing::app

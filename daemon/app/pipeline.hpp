@@ -1,17 +1,36 @@
 #pragma once
-// The RT loop's work each tick: drain the inbox (samples and operator commands), run the stages
-// that exist, hand commands to the outbox, publish the snapshot. Real-time safe: no allocation,
-// no locks, no logging, no system calls.
-#include <atomic>
+// The RT loop's work each tick (DESIGN.md data flow): drain the inbox (samples, operator
+// commands), estimate the attitude, propagate the target from the sky snapshot, run the
+// controller, hand the commands to the outbox, log the tick, publish the status snapshot.
+// Real-time safe: no allocation, no locks, no logging, no system calls (clock reads aside).
+#include <memory>
 
 #include "daemon/app/operator_command.hpp"
 #include "daemon/app/pipeline_snapshot.hpp"
 #include "daemon/app/rt_loop.hpp"
+#include "daemon/app/sky_snapshot.hpp"
 #include "daemon/common/seqlock.hpp"
 #include "daemon/common/spsc_queue.hpp"
+#include "daemon/config/daemon_config.hpp"
+#include "daemon/control/pointing_controller.hpp"
+#include "daemon/estimate/attitude.hpp"
+#include "daemon/estimate/gyro_bias.hpp"
 #include "drivers/common/samples.hpp"
 
+namespace pointing::telemetry {
+class TelemetryLogger;
+}
+
 namespace pointing::app {
+
+// I/O thread → RT thread notices (faults, state changes) that the RT thread forwards to telemetry,
+// so the logger keeps a single producer.
+struct IoEvent {
+  std::int64_t t_mono_ns = 0;
+  std::uint32_t code = 0;
+  std::int64_t value = 0;
+  char text[46] = "";
+};
 
 struct PipelineQueues {
   SpscQueue<OperatorCommand, 16> commands;
@@ -21,16 +40,51 @@ struct PipelineQueues {
   SpscQueue<AzServoState, 32> az_state;
   SpscQueue<AzServoCommand, 32> az_commands;
   SpscQueue<ElServoCommand, 32> el_commands;
+  SpscQueue<IoEvent, 32> events;
 };
 
 class Pipeline : public RtStage {
  public:
-  explicit Pipeline(PipelineQueues& queues) : q_(queues) {}
+  // sky: published by the SkyService (may be null in tests: no target). logger may be null.
+  Pipeline(PipelineQueues& queues, const config::DaemonConfig& config, const Seqlock<SkySnapshot>* sky,
+           telemetry::TelemetryLogger* logger);
+  ~Pipeline() override;
   std::int64_t tick(const TickInfo& info) noexcept override;
   bool snapshot(PipelineSnapshot& out) const noexcept { return published_.load(out); }
 
  private:
+  void drain_commands() noexcept;
+  void drain_samples(std::int64_t utc_offset_ns) noexcept;
+  void refresh_sky() noexcept;
+  void log_tick(const TickInfo& info, const control::ControlOutputs& out, std::int64_t latency_ns,
+                std::int64_t utc_ns) noexcept;
+  std::int64_t utc_now(std::int64_t t_mono_ns) const noexcept;
+
   PipelineQueues& q_;
+  bool paper_ = false;
+  std::unique_ptr<estimate::AttitudeEstimator> estimator_;
+  std::unique_ptr<estimate::GyroBiasCapture> bias_capture_;
+  bool bias_capture_active_ = false;
+  control::PointingController controller_;
+  const Seqlock<SkySnapshot>* sky_source_;
+  std::uint64_t sky_version_ = 0;
+  SkySnapshot sky_{};
+  bool have_sky_ = false;
+  telemetry::TelemetryLogger* logger_;
+  Eigen::Quaterniond q_imu_chip_to_elev_ = Eigen::Quaterniond::Identity();
+
+  AzServoState az_state_{};
+  bool have_az_state_ = false;
+  std::int64_t az_state_stale_after_ns_ = 200'000'000;
+  ImuSample last_imu_{};
+  bool have_imu_ = false;
+  std::int64_t newest_sample_ns_ = 0;
+  double el_joint_est_rad_ = 0.0;
+  control::CommandInput pending_command_{};
+  bool hold_requested_ = false;
+  std::uint64_t last_overruns_ = 0;
+  std::int64_t last_wake_ns_ = 0;
+
   PipelineSnapshot snap_;
   Seqlock<PipelineSnapshot> published_;
 };

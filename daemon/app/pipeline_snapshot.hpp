@@ -11,6 +11,8 @@ constexpr double kNotProduced = std::numeric_limits<double>::quiet_NaN();
 
 struct PipelineSnapshot {
   std::int64_t t_mono_ns = 0;
+  std::int64_t start_mono_ns = 0;
+  std::int64_t utc_ns = 0;
   std::uint64_t tick = 0;
   char state[16] = "init";
   std::uint64_t operator_commands = 0;
@@ -25,6 +27,10 @@ struct PipelineSnapshot {
   double sigma_heading_deg = kNotProduced;
   double sigma_tilt_deg = kNotProduced;
   double declination_deg = kNotProduced;
+  double gyro_bias_dps = kNotProduced;
+  bool heading_valid = false;
+  bool gyro_bias_captured = false;
+  bool bias_capture_active = false;
   // Target and error.
   char target_name[32] = "";
   double target_az_deg = kNotProduced;

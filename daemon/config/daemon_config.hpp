@@ -6,6 +6,13 @@
 #include <string>
 #include <vector>
 
+#include "daemon/control/pointing_controller.hpp"
+#include "daemon/estimate/mekf.hpp"
+#include "daemon/estimate/paper_estimator.hpp"
+#include "daemon/sky/plan.hpp"
+#include "daemon/telemetry/logger_config.hpp"
+#include "daemon/sky/sky_types.hpp"
+#include "daemon/sky/target.hpp"
 #include "drivers/gpio/line.hpp"
 #include "drivers/gps/gps_config.hpp"
 #include "drivers/i2c/ak8975/ak8975.hpp"
@@ -58,10 +65,35 @@ struct DevicesConfig {
   double io_tick_hz = 1000.0;
 };
 
+// Sky: the site used until the GPS has a fix, the weather for refraction, Earth orientation, the
+// magnetic model, and the observing plan.
+struct SkyConfig {
+  sky::Site fallback_site{13.113, 77.811, 0.0};  // the paper's Hoskote site
+  sky::Weather weather;                          // pressure from height unless configured
+  sky::Eop eop;                                  // DUT1 (default 0: up to 13.5" in hour angle)
+  std::string wmm_file = "/usr/local/share/pointingd/WMM2025.COF";
+  double full_update_hz = 1.0;                   // full astrometry; the RT loop propagates between
+  double stow_az_deg = 0.0;
+  double stow_el_deg = 0.0;
+  double paper_declination_deg = -(1.0 + 33.0 / 60.0);  // the paper's constant −1°33′ (baseline)
+  sky::ObservationPlan plan;
+};
+
+// Estimation: ours (MEKF) and the paper's baseline, with the sensors' mounting.
+struct EstimateConfig {
+  estimate::MekfConfig ours;
+  estimate::PaperEstimatorConfig paper;
+  bool startup_gyro_capture = true;  // capture the gyro bias at start when (and only when) still
+};
+
 struct DaemonConfig {
   std::string source_file;
   DaemonSettings daemon;
   DevicesConfig devices;
+  SkyConfig sky;
+  EstimateConfig estimate;
+  control::PointingControllerConfig control;
+  telemetry::TelemetryLoggerConfig telemetry;
 };
 
 }  // namespace pointing::config

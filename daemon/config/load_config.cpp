@@ -46,9 +46,12 @@ Result<DaemonConfig, std::string> load_config(const std::vector<std::string>& pa
     Section root = doc.root();
     read_daemon_section(root.table("daemon"), cfg.daemon);
     read_device_sections(root, cfg.devices);
+    read_sky_sections(root, cfg.sky);
+    read_module_sections(root, cfg);
     root.finish();
   }
   if (!doc.errors().empty()) return Unexpected{doc.errors().joined()};
+  cfg.telemetry.dir = cfg.daemon.log_dir;
   return cfg;
 }
 

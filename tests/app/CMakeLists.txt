@@ -1,5 +1,7 @@
 pointing_add_test(NAME daemon_tests SOURCES daemon_test.cpp LIBS nlohmann_json::nlohmann_json TIMEOUT 120)
 # The test drives the real binaries.
-add_dependencies(daemon_tests pointingd pointingctl)
+if(TARGET daemon_tests)
+  add_dependencies(daemon_tests pointingd pointingctl)
+endif()
 pointing_add_test(NAME rt_loop_tests SOURCES rt_loop_test.cpp LIBS pointing_app)
 pointing_add_benchmark(NAME app_bench SOURCES app_bench.cpp LIBS pointing_app)

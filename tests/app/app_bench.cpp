@@ -9,7 +9,8 @@ namespace {
 
 void BM_PipelineTick(benchmark::State& state) {
   auto queues = std::make_unique<PipelineQueues>();
-  Pipeline pipeline(*queues);
+  config::DaemonConfig config;
+  Pipeline pipeline(*queues, config, nullptr, nullptr);
   TickInfo info{0, 0, 5'000'000, 0};
   ImuSample imu{};
   MagSample mag{};

@@ -7,7 +7,9 @@ pointing_add_test(NAME telemetry_format_tests SOURCES schema_format_test.cpp rea
                   LIBS pointing_telemetry)
 pointing_add_test(NAME telemetry_logger_tests SOURCES logger_test.cpp LIBS pointing_telemetry spdlog::spdlog)
 pointing_add_test(NAME telemetry_crash_tests SOURCES crash_test.cpp LIBS pointing_telemetry TIMEOUT 90)
-add_dependencies(telemetry_crash_tests telemetry-stress-writer)
+if(TARGET telemetry_crash_tests)
+  add_dependencies(telemetry_crash_tests telemetry-stress-writer)
+endif()
 
 pointing_add_benchmark(NAME telemetry_bench SOURCES telemetry_bench.cpp LIBS pointing_telemetry spdlog::spdlog)
 

@@ -1,0 +1,66 @@
+#pragma once
+// The sky on the I/O thread (DESIGN.md daemon/sky is pure; this is its wiring): keeps UTC from
+// the GPS (with holdover), the site from the last fix (the configured fallback before one),
+// picks the observation from the plan (or an operator override), runs the full astrometry update
+// at full_update_hz and the WMM declination, and publishes a SkySnapshot for the RT loop, which
+// propagates between updates. All allocation happens here, never in the RT loop.
+#include <boost/asio/io_context.hpp>
+#include <boost/asio/steady_timer.hpp>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+
+#include "daemon/app/sky_snapshot.hpp"
+#include "daemon/common/seqlock.hpp"
+#include "daemon/config/daemon_config.hpp"
+#include "daemon/sky/plan.hpp"
+#include "daemon/sky/wmm.hpp"
+#include "drivers/common/samples.hpp"
+
+namespace pointing::app {
+
+class SkyService {
+ public:
+  SkyService(boost::asio::io_context& io, const config::SkyConfig& config);
+  // Loads the WMM (error logged; the declination then stays invalid) and starts the timer.
+  void start();
+  void stop();
+  void on_gps_fix(const GpsFix& fix);
+  // Operator overrides (status socket). target_azel is validated by the caller.
+  void set_override_azel(double az_deg, double el_deg);
+  void set_stow(bool stow);
+  void clear_override();
+  bool snapshot(SkySnapshot& out) const noexcept { return published_.load(out); }
+  std::uint64_t version() const noexcept { return published_.version(); }
+  nlohmann::json status() const;
+  nlohmann::json last_fix_json() const;
+  const Seqlock<SkySnapshot>& published() const noexcept { return published_; }
+  // Runs one update now (tests, and the first one at start).
+  void update();
+
+ private:
+  void arm();
+  sky::Site current_site() const;
+
+  boost::asio::io_context& io_;
+  config::SkyConfig config_;
+  boost::asio::steady_timer timer_;
+  sky::TimeSource time_source_;
+  sky::PlanSelector selector_;
+  std::optional<sky::WmmModel> wmm_;
+  std::string wmm_error_;
+  std::optional<GpsFix> last_fix_;     // last report with a valid position
+  std::optional<GpsFix> last_report_;  // last report of any kind (fix lost above 18 km is routine)
+  std::optional<std::pair<double, double>> override_azel_;
+  bool stow_ = false;
+  SkySnapshot snap_;
+  Seqlock<SkySnapshot> published_;
+  std::optional<sky::PlanChoice> last_choice_;
+  std::string last_error_;
+  std::string last_target_key_;
+  bool wmm_out_of_validity_ = false;
+  std::uint64_t updates_ = 0;
+  std::uint64_t errors_ = 0;
+};
+
+}  // namespace pointing::app

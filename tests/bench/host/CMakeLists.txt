@@ -3,6 +3,7 @@ add_library(pointing_bench_host STATIC device_host.cpp daemon_process.cpp bench_
 target_link_libraries(pointing_bench_host PUBLIC pointing_options pointing_bench_world pointing_bench_report
                       pointing_fake_i2c pointing_fake_servo pointing_fake_gps pointing_common fmt::fmt)
 target_compile_options(pointing_bench_host PRIVATE $<$<CONFIG:Debug>:-O2>)
+target_compile_definitions(pointing_bench_host PRIVATE POINTING_BENCH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 add_executable(pointing-bench bench_main.cpp)
 target_link_libraries(pointing-bench PRIVATE pointing_options pointing_bench_host)

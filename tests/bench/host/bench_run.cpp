@@ -44,6 +44,9 @@ SideReport run_side(const SideOptions& o, const sky::WmmModel& wmm) {
     f << fmt::format("\n[site]\nlat_deg = {:.6f}\nlon_deg = {:.6f}\nheight_m = {:.1f}\n",
                      o.scenario.track.launch_lat_deg, o.scenario.track.launch_lon_deg,
                      o.scenario.track.start_height_m);
+    // The shipped WMM2025 coefficients (the Pi's default path does not exist on the bench machine).
+    f << "\n[sky]\nwmm_file = \""
+      << (fs::path(POINTING_BENCH_SOURCE_DIR) / "daemon/sky/data/WMM2025.COF").string() << "\"\n";
     // The scenario's target as the only observation (sky_sections.cpp: body, or ra + dec).
     f << "\n[[plan.observation]]\nname = \"" << o.scenario.target_name << "\"\n";
     if (o.scenario.target.kind == sky::TargetKind::body) {

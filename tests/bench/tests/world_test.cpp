@@ -43,7 +43,7 @@ TEST(World, StillBaseSeesGravityAndNoRate) {
   // Undo the stated distortion: the HMC5883L sees the WMM field's magnitude (~41 µT at Hoskote).
   const MagDistortion d = hmc5883l_distortion();
   const Eigen::Vector3d b = d.soft_iron.inverse() * (in.field_hmc_ut - d.hard_iron_ut);
-  const sky::MagneticField f = wmm().field(13.11277, 77.8113, 880.0, 2015.46);
+  const sky::MagneticField f = wmm().field(13.11277, 77.8113, 880.0, 2026.46);
   EXPECT_NEAR(b.norm(), f.f_nt * 1e-3, 0.05);
   EXPECT_GT(b.norm(), 35.0);
   EXPECT_LT(b.norm(), 50.0);
@@ -153,7 +153,7 @@ TEST(World, DeterministicFromSeed) {
 }
 
 TEST(Scenario, DatesAreTheScenariosAndNamesAreChecked) {
-  EXPECT_EQ(scenario("ground").start_utc_ns, utc_ns(2015, 6, 18, 2, 30, 0));
+  EXPECT_EQ(scenario("ground").start_utc_ns, utc_ns(2026, 6, 18, 2, 30, 0));
   EXPECT_EQ(utc_ns(1970, 1, 1, 0, 0, 0), 0);
   EXPECT_EQ(utc_ns(2000, 1, 1, 12, 0, 0), 946728000LL * 1'000'000'000LL);
   EXPECT_DOUBLE_EQ(scenario("ground").camera_period_s, 1.5);

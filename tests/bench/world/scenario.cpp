@@ -65,10 +65,11 @@ std::vector<std::string> scenario_names() {
 
 Result<Scenario, std::string> make_scenario(const std::string& name, std::uint64_t seed, double duration_s) {
   Scenario s;
-  // Dates are the scenario's. The paper's tethered/ground Sun run: 18 June 2015, 08:00 IST = 02:30 UTC
-  // (Table "ACS programmed parameters"); night targets on dates when they stand high over Hoskote.
+  // Dates are the scenario's. The paper's Sun run was 18 June 2015, 08:00 IST = 02:30 UTC (Table "ACS
+  // programmed parameters"); we fly the same day and hour in 2026 so the date lies inside WMM2025's
+  // validity (2025–2030). Night targets on dates when they stand high over Hoskote.
   if (name == "ground") {
-    s = ground(name, sky::Body::sun, false, utc_ns(2015, 6, 18, 2, 30, 0));
+    s = ground(name, sky::Body::sun, false, utc_ns(2026, 6, 18, 2, 30, 0));
   } else if (name == "ground-moon") {
     s = ground(name, sky::Body::moon, false, utc_ns(2026, 1, 3, 18, 30, 0));  // full Moon 3 Jan 2026
   } else if (name == "ground-sirius") {
@@ -77,7 +78,7 @@ Result<Scenario, std::string> make_scenario(const std::string& name, std::uint64
     s = ground(name, sky::Body::jupiter, false, utc_ns(2026, 1, 15, 18, 30, 0));  // opposition 10 Jan 2026
   } else if (name == "float" || name == "turbulent" || name == "tethered" || name == "acquire") {
     s.name = name;
-    s.start_utc_ns = utc_ns(2015, 6, 18, 3, 30, 0);  // the paper's launch day, Sun at ~45° elevation
+    s.start_utc_ns = utc_ns(2026, 6, 18, 3, 30, 0);  // the paper's launch day and season, Sun ~42° up
     s.target = sky::TargetSpec::of_body(sky::Body::sun);
     s.target_name = "sun";
     s.camera_period_s = 5.0;  // paper §"Tethered flights": an image every 5 s

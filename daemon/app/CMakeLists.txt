@@ -9,4 +9,5 @@ add_executable(pointingd pointingd_main.cpp)
 target_link_libraries(pointingd PRIVATE pointing_app)
 
 add_executable(pointingctl pointingctl_main.cpp)
-target_link_libraries(pointingctl PRIVATE pointing_options nlohmann_json::nlohmann_json)
+target_link_libraries(pointingctl PRIVATE pointing_options pointing_config pointing_sky pointing_telemetry
+                                          nlohmann_json::nlohmann_json)

@@ -3,7 +3,12 @@
 #include <sys/un.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <sstream>
 #include <cstdio>
 #include <cstring>
 #include <iostream>
@@ -12,13 +17,24 @@
 #include <thread>
 #include <vector>
 
+#include "daemon/config/load_config.hpp"
+#include "daemon/sky/tools.hpp"
+#include "daemon/sky/wmm.hpp"
+#include "daemon/telemetry/export.hpp"
+
 namespace {
 
 constexpr const char* kUsage =
     "usage: pointingctl [--socket PATH] status [--watch [SECONDS]]\n"
     "       pointingctl [--socket PATH] stow | hold | resume | calibrate\n"
     "       pointingctl [--socket PATH] target AZ_DEG EL_DEG\n"
-    "       pointingctl [--socket PATH] raw JSON\n";
+    "       pointingctl [--socket PATH] raw JSON\n"
+    "offline (no daemon needed):\n"
+    "       pointingctl sky --cases FILE.csv            observed az/el for each row (astro_cases.csv format)\n"
+    "       pointingctl magvar --cases FILE.csv [--wmm FILE.COF]   WMM declination for each row\n"
+    "       pointingctl plan --config FILE [--config OVERLAY] --from T --to T [--step S]\n"
+    "       pointingctl log export FILE... --csv|--json [--fields a,b,...] [--from T --to T]\n"
+    "T is ISO-8601 UTC (2026-12-13T20:00:00Z) or unix seconds.\n";
 
 constexpr const char* kDefaultSocket = "/run/pointingd/status.sock";
 
@@ -81,6 +97,162 @@ int send_and_print(const std::string& socket, const nlohmann::json& req, bool pr
   return j.value("ok", false) ? 0 : 1;
 }
 
+std::string default_wmm_path(const char* argv0) {
+  // Installed layout first, then the source tree next to build/bin (development and CI).
+  namespace fs = std::filesystem;
+  for (const fs::path& p : {fs::path("/usr/local/share/pointingd/WMM2025.COF"),
+                            fs::weakly_canonical(fs::path(argv0)).parent_path() / "../../daemon/sky/data/WMM2025.COF"}) {
+    std::error_code ec;
+    if (fs::exists(p, ec)) return p.string();
+  }
+  return "/usr/local/share/pointingd/WMM2025.COF";
+}
+
+// Finds "--name VALUE" in args (removing both); nullopt when absent.
+std::optional<std::string> take_option(std::vector<std::string>& args, const std::string& name) {
+  for (std::size_t i = 0; i + 1 < args.size(); ++i) {
+    if (args[i] == name) {
+      std::string v = args[i + 1];
+      args.erase(args.begin() + static_cast<std::ptrdiff_t>(i), args.begin() + static_cast<std::ptrdiff_t>(i) + 2);
+      return v;
+    }
+  }
+  return std::nullopt;
+}
+std::vector<std::string> take_all(std::vector<std::string>& args, const std::string& name) {
+  std::vector<std::string> out;
+  while (auto v = take_option(args, name)) out.push_back(*v);
+  return out;
+}
+bool take_flag(std::vector<std::string>& args, const std::string& name) {
+  auto it = std::find(args.begin(), args.end(), name);
+  if (it == args.end()) return false;
+  args.erase(it);
+  return true;
+}
+
+int open_csv(const std::string& path, std::ifstream& in) {
+  in.open(path);
+  if (!in) {
+    std::fprintf(stderr, "pointingctl: cannot open %s\n", path.c_str());
+    return 2;
+  }
+  return 0;
+}
+
+int sky_tool(std::vector<std::string> args) {
+  auto cases = take_option(args, "--cases");
+  if (!cases) {
+    std::fprintf(stderr, "pointingctl sky: --cases FILE.csv is required\n");
+    return 2;
+  }
+  std::ifstream in;
+  if (int rc = open_csv(*cases, in)) return rc;
+  return pointing::sky::run_sky_cases(in, std::cout, std::cerr);
+}
+
+int magvar_tool(std::vector<std::string> args, const char* argv0) {
+  auto cases = take_option(args, "--cases");
+  auto wmm_path = take_option(args, "--wmm").value_or(default_wmm_path(argv0));
+  if (!cases) {
+    std::fprintf(stderr, "pointingctl magvar: --cases FILE.csv is required\n");
+    return 2;
+  }
+  auto model = pointing::sky::WmmModel::load(wmm_path);
+  if (!model) {
+    std::fprintf(stderr, "pointingctl magvar: %s\n", model.error().c_str());
+    return 2;
+  }
+  std::ifstream in;
+  if (int rc = open_csv(*cases, in)) return rc;
+  return pointing::sky::run_magvar_cases(*model, in, std::cout, std::cerr);
+}
+
+int plan_tool(std::vector<std::string> args) {
+  auto configs = take_all(args, "--config");
+  auto from = take_option(args, "--from");
+  auto to = take_option(args, "--to");
+  auto step = take_option(args, "--step");
+  if (configs.empty() || !from || !to) {
+    std::fprintf(stderr, "pointingctl plan: needs --config FILE --from T --to T\n");
+    return 2;
+  }
+  auto cfg = pointing::config::load_config(configs);
+  if (!cfg) {
+    std::fprintf(stderr, "%s", cfg.error().c_str());
+    return 2;
+  }
+  auto t0 = pointing::telemetry::parse_utc_time(*from);
+  auto t1 = pointing::telemetry::parse_utc_time(*to);
+  if (!t0 || !t1 || *t1 <= *t0) {
+    std::fprintf(stderr, "pointingctl plan: --from/--to must be UTC times with --to after --from\n");
+    return 2;
+  }
+  double step_s = 60.0;
+  if (step) {
+    try {
+      step_s = std::stod(*step);
+    } catch (const std::exception&) {
+      step_s = -1;
+    }
+    if (!(step_s > 0)) {
+      std::fprintf(stderr, "pointingctl plan: --step must be a positive number of seconds\n");
+      return 2;
+    }
+  }
+  return pointing::sky::run_plan(cfg->sky.plan, cfg->sky.fallback_site, cfg->sky.weather, *t0, *t1, step_s, std::cout,
+                                 cfg->sky.eop);
+}
+
+int log_tool(std::vector<std::string> args) {
+  if (args.empty() || args[0] != "export") {
+    std::fprintf(stderr, "pointingctl log: the verb is 'export'\n");
+    return 2;
+  }
+  args.erase(args.begin());
+  const bool csv = take_flag(args, "--csv");
+  const bool json = take_flag(args, "--json");
+  if (csv == json) {
+    std::fprintf(stderr, "pointingctl log export: give exactly one of --csv or --json\n");
+    return 2;
+  }
+  std::vector<std::string> fields;
+  if (auto f = take_option(args, "--fields")) {
+    std::stringstream ss(*f);
+    for (std::string item; std::getline(ss, item, ',');) {
+      if (!item.empty()) fields.push_back(item);
+    }
+  }
+  std::optional<std::int64_t> from, to;
+  if (auto f = take_option(args, "--from")) {
+    from = pointing::telemetry::parse_utc_time(*f);
+    if (!from) {
+      std::fprintf(stderr, "pointingctl log export: --from %s is not a UTC time\n", f->c_str());
+      return 2;
+    }
+  }
+  if (auto t = take_option(args, "--to")) {
+    to = pointing::telemetry::parse_utc_time(*t);
+    if (!to) {
+      std::fprintf(stderr, "pointingctl log export: --to %s is not a UTC time\n", t->c_str());
+      return 2;
+    }
+  }
+  for (const auto& a : args) {
+    if (a.rfind("--", 0) == 0) {
+      std::fprintf(stderr, "pointingctl log export: unknown option %s\n", a.c_str());
+      return 2;
+    }
+  }
+  if (args.empty()) {
+    std::fprintf(stderr, "pointingctl log export: no FILE given\n");
+    return 2;
+  }
+  return pointing::telemetry::run_log_export(args, csv ? pointing::telemetry::ExportFormat::csv
+                                                       : pointing::telemetry::ExportFormat::json,
+                                             fields, from, to, std::cout, std::cerr);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -95,6 +267,11 @@ int main(int argc, char** argv) {
     return args.empty() ? 2 : 0;
   }
   const std::string verb = args[0];
+  std::vector<std::string> rest(args.begin() + 1, args.end());
+  if (verb == "sky") return sky_tool(rest);
+  if (verb == "magvar") return magvar_tool(rest, argv[0]);
+  if (verb == "plan") return plan_tool(rest);
+  if (verb == "log") return log_tool(rest);
   if (verb == "status") {
     if (args.size() >= 2 && args[1] == "--watch") {
       double every_s = args.size() >= 3 ? std::stod(args[2]) : 1.0;

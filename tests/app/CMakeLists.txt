@@ -1,4 +1,4 @@
-pointing_add_test(NAME daemon_tests SOURCES daemon_test.cpp LIBS nlohmann_json::nlohmann_json TIMEOUT 120)
+pointing_add_test(NAME daemon_tests SOURCES daemon_test.cpp cli_tools_test.cpp LIBS nlohmann_json::nlohmann_json TIMEOUT 120)
 # The test drives the real binaries.
 if(TARGET daemon_tests)
   add_dependencies(daemon_tests pointingd pointingctl)

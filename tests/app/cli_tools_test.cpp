@@ -1,0 +1,140 @@
+// pointingctl's offline tools, run as a user would: sky/magvar against the reference CSVs
+// (issue 3 item 6), plan from a config (item 5), log export of a log the real daemon wrote (issue 7).
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <sstream>
+
+#include "tests/app/daemon_process.hpp"
+
+namespace pointing::testing {
+namespace {
+
+using ::testing::HasSubstr;
+using namespace std::chrono_literals;
+
+std::string source_dir() {
+  const char* s = std::getenv("POINTING_SOURCE_DIR");
+  return s ? s : ".";
+}
+
+std::vector<std::string> split(const std::string& line) {
+  std::vector<std::string> out;
+  std::stringstream ss(line);
+  for (std::string f; std::getline(ss, f, ',');) out.push_back(f);
+  return out;
+}
+
+// Great-circle angle between two az/el directions, arcseconds.
+double separation_arcsec(double az1, double el1, double az2, double el2) {
+  const double d = M_PI / 180.0;
+  const double c = std::sin(el1 * d) * std::sin(el2 * d) + std::cos(el1 * d) * std::cos(el2 * d) * std::cos((az1 - az2) * d);
+  return std::acos(std::clamp(c, -1.0, 1.0)) / d * 3600.0;
+}
+
+TEST(PointingctlSky, ReproducesTheAstropyReferenceCases) {
+  auto [rc, out] = run_command(bin_dir() + "/pointingctl sky --cases " + source_dir() + "/tests/data/sky/astro_cases.csv");
+  ASSERT_EQ(rc, 0) << out;
+  std::stringstream ss(out);
+  std::vector<std::string> header;
+  int rows = 0;
+  double worst = 0;
+  for (std::string line; std::getline(ss, line);) {
+    if (line.empty() || line[0] == '#') continue;
+    auto f = split(line);
+    if (header.empty()) {
+      header = f;
+      ASSERT_EQ(header.back(), "el_deg");
+      ASSERT_EQ(header[header.size() - 2], "az_deg");
+      continue;
+    }
+    auto col = [&](const std::string& name) {
+      for (std::size_t i = 0; i < header.size(); ++i) if (header[i] == name) return std::stod(f[i]);
+      ADD_FAILURE() << "no column " << name;
+      return 0.0;
+    };
+    const double el_exp = col("expected_el_deg");
+    if (el_exp < 5.0) continue;  // refraction models diverge near the horizon (ASTRO.md §6)
+    const double sep = separation_arcsec(std::stod(f[f.size() - 2]), std::stod(f.back()), col("expected_az_deg"), el_exp);
+    worst = std::max(worst, sep);
+    ++rows;
+  }
+  EXPECT_GT(rows, 40);
+  EXPECT_LT(worst, 2.0) << "worst great-circle error over all kinds (the per-kind limits are in sky_tests)";
+}
+
+TEST(PointingctlMagvar, MatchesNoaaTestValues) {
+  auto [rc, out] = run_command(bin_dir() + "/pointingctl magvar --cases " + source_dir() +
+                               "/tests/data/sky/wmm2025_declination_cases.csv");
+  ASSERT_EQ(rc, 0) << out;
+  std::stringstream ss(out);
+  int rows = 0;
+  bool header = true;
+  for (std::string line; std::getline(ss, line);) {
+    if (line.empty() || line[0] == '#') continue;
+    if (header) {
+      EXPECT_THAT(line, ::testing::EndsWith(",decl_deg"));
+      header = false;
+      continue;
+    }
+    auto f = split(line);
+    ASSERT_EQ(f.size(), 6U) << line;
+    EXPECT_NEAR(std::stod(f[5]), std::stod(f[4]), 0.01) << line;
+    ++rows;
+  }
+  EXPECT_EQ(rows, 12);
+}
+
+TEST(PointingctlPlan, PrintsWhatWillBeObservedFromAConfig) {
+  auto dir = make_temp_dir();
+  std::ofstream(dir / "plan.toml") << "[site]\nlat_deg = 13.113\nlon_deg = 77.811\n"
+                                      "[[plan.observation]]\nname = \"Sirius\"\nra = \"06h45m08.917s\"\ndec = \"-16d42m58.02s\"\n"
+                                      "el_min_deg = 10\nsun_avoid_deg = 30\n"
+                                      "[[plan.observation]]\nname = \"Moon\"\nbody = \"moon\"\n";
+  auto [rc, out] = run_command(bin_dir() + "/pointingctl plan --config " + (dir / "plan.toml").string() +
+                               " --from 2016-03-23T12:00:00Z --to 2016-03-23T20:00:00Z --step 1800");
+  EXPECT_EQ(rc, 0) << out;
+  EXPECT_THAT(out, HasSubstr("Sirius"));
+  EXPECT_THAT(out, HasSubstr("Moon"));
+  auto [bad_rc, bad_out] = run_command(bin_dir() + "/pointingctl plan --config " + (dir / "plan.toml").string() +
+                                       " --from yesterday --to 2016-03-23T20:00:00Z");
+  EXPECT_EQ(bad_rc, 2);
+  EXPECT_THAT(bad_out, HasSubstr("--from/--to must be UTC times"));
+  std::filesystem::remove_all(dir);
+}
+
+TEST(PointingctlPlan, BadTargetInConfigNamesTheKey) {
+  auto dir = make_temp_dir();
+  std::ofstream(dir / "plan.toml") << "[[plan.observation]]\nname = \"X\"\nbody = \"pluto\"\n";
+  auto [rc, out] = run_command(bin_dir() + "/pointingd --check-config " + (dir / "plan.toml").string());
+  EXPECT_EQ(rc, 1);
+  EXPECT_THAT(out, HasSubstr("plan.observation[0].body"));
+  std::filesystem::remove_all(dir);
+}
+
+TEST(PointingctlLog, ExportsTheDaemonsOwnTelemetry) {
+  DaemonProcess d("loop_rate_hz = 200\n");
+  ASSERT_TRUE(d.wait_ready(2000ms)) << d.stderr_text();
+  std::this_thread::sleep_for(1500ms);
+  auto s = d.status();
+  EXPECT_GT(s["telemetry"]["records_written"].get<std::uint64_t>(), 100U) << s["telemetry"].dump();
+  auto rc = d.signal_and_wait(SIGTERM, 1000ms);
+  ASSERT_TRUE(rc);
+  std::string files;
+  for (const auto& e : std::filesystem::directory_iterator(d.dir() / "logs")) files += " " + e.path().string();
+  ASSERT_FALSE(files.empty());
+  auto [erc, out] = run_command(bin_dir() + "/pointingctl log export" + files + " --csv --fields tick.tick,tick.period_ns");
+  EXPECT_EQ(erc, 0) << out.substr(0, 500);
+  std::stringstream ss(out);
+  int rows = 0;
+  for (std::string line; std::getline(ss, line);) {
+    if (line.rfind("tick,", 0) == 0) ++rows;
+  }
+  EXPECT_GT(rows, 250) << "about 1.5 s of 200 Hz ticks";
+  auto [brc, bout] = run_command(bin_dir() + "/pointingctl log export" + files + " --csv --fields tick.nonexistent");
+  EXPECT_EQ(brc, 2);
+}
+
+}  // namespace
+}  // namespace pointing::testing

@@ -48,10 +48,10 @@ struct ScenarioStep {
   std::optional<MagSample> mag;
   double el_joint_rad = 0.0;
   double az_joint_rad = 0.0;
-  Eigen::Quaterniond q_elev_to_ned_true;
+  Eigen::Quaterniond q_elev_to_ned_true = Eigen::Quaterniond::Identity();
   double el_true_rad = 0.0;
   double az_true_rad = 0.0;
-  Eigen::Vector3d gyro_bias_true_rps;
+  Eigen::Vector3d gyro_bias_true_rps = Eigen::Vector3d::Zero();
 };
 
 class Scenario {
@@ -69,7 +69,7 @@ class Scenario {
   sensors::MagModel mag_;
   std::int64_t step_ = 0;
   std::int64_t mag_count_ = -1;
-  Eigen::Quaterniond q_prev_;
+  Eigen::Quaterniond q_prev_ = Eigen::Quaterniond::Identity();
 };
 
 }  // namespace pointing::estimate_test

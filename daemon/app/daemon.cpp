@@ -39,11 +39,16 @@ Daemon::Daemon(config::DaemonConfig config)
       logger_(config_.telemetry),
       sky_(io_, config_.sky),
       devices_(io_, config_.devices, *queues_),
-      pipeline_(std::make_unique<Pipeline>(*queues_, config_, &sky_.published(), &logger_)),
+      calibration_queues_(std::make_unique<CalibrationQueues>()),
+      calibration_(io_, config_.daemon.state_dir, *calibration_queues_, sky_.published()),
       rt_loop_(RtLoopSettings{config_.daemon.loop_rate_hz, config_.daemon.rt_priority, config_.daemon.rt_cpu}),
       status_server_(io_, status::StatusServerSettings{config_.daemon.socket_path, config_.daemon.socket_mode,
                                                        config_.daemon.max_clients, 4096,
-                                                       config_.daemon.client_idle_timeout_s}) {}
+                                                       config_.daemon.client_idle_timeout_s}) {
+  // A calibration made before flight (and kept in the state directory) is the estimator's start.
+  if (auto stored = calibration_.load_stored()) config_.estimate.ours.mag_calibration = *stored;
+  pipeline_ = std::make_unique<Pipeline>(*queues_, config_, &sky_.published(), &logger_, calibration_queues_.get());
+}
 
 Daemon::~Daemon() { rt_loop_.stop(); }
 
@@ -118,6 +123,7 @@ nlohmann::json Daemon::status_json() {
                              {"clients", c.clients}};
   j["faults"] = faults;
   j["devices"] = devices_.status();
+  j["calibration_service"] = calibration_.status();
   {
     const auto ts = logger_.stats();
     j["telemetry"] = {{"dir", config_.telemetry.dir},          {"current_file", ts.current_file},
@@ -151,9 +157,10 @@ void Daemon::register_commands() {
     sky_.clear_override();  // back to the observing plan
     return push({OperatorCommandKind::resume});
   });
-  status_server_.add_command("calibrate", [push](const nlohmann::json& r) {
+  status_server_.add_command("calibrate", [this, push](const nlohmann::json& r) {
     const std::string what = r.value("sensor", std::string("magnetometer"));
     if (what != "magnetometer") throw std::invalid_argument("calibrate: \"sensor\" must be \"magnetometer\"");
+    calibration_.begin();
     return push({OperatorCommandKind::calibrate_magnetometer});
   });
   status_server_.add_command("target", [this, push](const nlohmann::json& r) {
@@ -248,6 +255,7 @@ int Daemon::run() {
     return 1;
   }
   sky_.start();
+  calibration_.start();
   devices_.set_gps_listener([this](const GpsFix& fix) { sky_.on_gps_fix(fix); });
   const auto device_problems = devices_.start();  // each already logged, naming device, bus, address
   if (auto r = status_server_.start(); !r) {
@@ -274,6 +282,7 @@ int Daemon::run() {
   io_.run();
   rt_loop_.stop();
   sky_.stop();
+  calibration_.stop();
   for (const auto& problem : devices_.safe_stop()) spdlog::error("safe stop: {}", problem);
   logger_.stop();  // drains the queue, writes and syncs the rest
   spdlog::info("stopped");

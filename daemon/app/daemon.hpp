@@ -8,6 +8,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
+#include "daemon/app/calibration_service.hpp"
 #include "daemon/app/devices.hpp"
 #include "daemon/app/pipeline.hpp"
 #include "daemon/app/rt_loop.hpp"
@@ -44,6 +45,8 @@ class Daemon {
   telemetry::TelemetryLogger logger_;
   SkyService sky_;
   Devices devices_;
+  std::unique_ptr<CalibrationQueues> calibration_queues_;
+  CalibrationService calibration_;
   std::unique_ptr<Pipeline> pipeline_;
   RtLoop rt_loop_;
   status::StatusServer status_server_;

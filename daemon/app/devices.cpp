@@ -219,10 +219,20 @@ void Devices::cycle_azimuth(std::int64_t now_ns) {
     // No fresh command (RT loop stalled or not yet commanding) or inhibited: hold still.
     if (have_az_command_ && stale) ++az_stale_command_stops_;
     out = AzServoCommand{now_ns, AzCommandMode::velocity, 0.0, 0.0};
-    if (config_.mx28.mode != dxl::Mx28Mode::velocity) {
-      out.mode = AzCommandMode::position;
-      out.joint_rad = mx28_->last_state().joint_rad;
+  }
+  if (out.mode == AzCommandMode::velocity && config_.mx28.mode != dxl::Mx28Mode::velocity) {
+    // The servo runs its position loop (extended position mode): a rate command (calibration spin,
+    // hold-still) becomes a goal advancing at that rate from where the joint is.
+    const double dt_s = 1.0 / config_.servo_cycle_hz;
+    if (!rate_goal_active_) {
+      rate_goal_rad_ = mx28_->last_state().joint_rad;
+      rate_goal_active_ = true;
     }
+    rate_goal_rad_ += out.joint_rate_rps * dt_s;
+    out.mode = AzCommandMode::position;
+    out.joint_rad = rate_goal_rad_;
+  } else {
+    rate_goal_active_ = false;
   }
   mx28_->async_cycle(out, [this](const Result<AzServoState, dxl::Mx28Error>& r) {
     if (r) {

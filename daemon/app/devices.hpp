@@ -88,6 +88,8 @@ class Devices {
   std::int64_t next_az_cycle_ns_ = 0;
   std::uint64_t az_stale_command_stops_ = 0;
   std::uint64_t az_cycle_failures_ = 0;
+  bool rate_goal_active_ = false;  // velocity commands served by a position-mode servo
+  double rate_goal_rad_ = 0.0;
 
   std::optional<drivers::pwm::PwmServo> pwm_;
   std::uint64_t pwm_errors_ = 0;

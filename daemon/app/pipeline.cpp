@@ -25,7 +25,7 @@ void copy_text(char* dst, std::size_t n, const char* src) {
 }  // namespace
 
 Pipeline::Pipeline(PipelineQueues& queues, const config::DaemonConfig& config, const Seqlock<SkySnapshot>* sky,
-                   telemetry::TelemetryLogger* logger)
+                   telemetry::TelemetryLogger* logger, CalibrationQueues* calibration)
     : q_(queues),
       paper_(config.daemon.algorithms == config::Algorithms::paper),
       controller_([&] {
@@ -36,7 +36,8 @@ Pipeline::Pipeline(PipelineQueues& queues, const config::DaemonConfig& config, c
         return c;
       }()),
       sky_source_(sky),
-      logger_(logger) {
+      logger_(logger),
+      calibration_(calibration) {
   auto paper_cfg = config.estimate.paper;
   paper_cfg.declination_rad = config.sky.paper_declination_deg / kRadToDeg;
   estimator_ = estimate::make_estimator(paper_ ? estimate::EstimatorKind::paper : estimate::EstimatorKind::ours,
@@ -85,6 +86,7 @@ void Pipeline::drain_commands() noexcept {
         break;
       case OperatorCommandKind::calibrate_magnetometer:
         pending_command_.calibrate = control::CalibrationKind::mag_spin;
+        mag_cal_requested_ = calibration_ != nullptr;
         break;
       case OperatorCommandKind::target_azel:
         pending_command_.stow = false;  // the sky service carries the new target
@@ -180,6 +182,9 @@ void Pipeline::drain_samples(std::int64_t utc_offset_ns) noexcept {
     if (mag.sensor == MagSensor::hmc5883l) {
       estimator_->update_mag(mag, el_joint_est_rad_);
       if (bias_capture_active_) bias_capture_->add_mag(mag);
+      if (mag_cal_requested_ && controller_.mode() == control::Mode::calibrating && have_az_state_) {
+        calibration_->points.push(MagCalPoint{mag, az_state_.joint_rad});
+      }
     }
     newest_sample_ns_ = std::max(newest_sample_ns_, mag.t_mono_ns);
     if (logger_) {
@@ -215,6 +220,14 @@ std::int64_t Pipeline::tick(const TickInfo& info) noexcept {
   refresh_sky();
   const std::int64_t utc_ns = utc_now(info.t_wake_ns);
   drain_commands();
+  if (calibration_) {
+    MagCalibrationPod result;
+    while (calibration_->results.pop(result)) {
+      if (result.valid && !paper_) static_cast<estimate::Mekf*>(estimator_.get())->set_mag_calibration(from_pod(result));
+      pending_command_.calibration_done = true;  // the spin ends either way
+      mag_cal_requested_ = false;
+    }
+  }
   drain_samples(utc_ns - info.t_wake_ns);
 
   const estimate::AttitudeEstimate est = estimator_->estimate();
@@ -247,6 +260,7 @@ std::int64_t Pipeline::tick(const TickInfo& info) noexcept {
   const control::ControlOutputs out = controller_.step(in);
   pending_command_.calibrate = control::CalibrationKind::none;
   pending_command_.clear_fault = false;
+  pending_command_.calibration_done = false;
   el_joint_est_rad_ = out.el_joint_est_rad;
 
   control::ControlOutputs sent = out;

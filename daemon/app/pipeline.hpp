@@ -5,6 +5,7 @@
 // Real-time safe: no allocation, no locks, no logging, no system calls (clock reads aside).
 #include <memory>
 
+#include "daemon/app/calibration_service.hpp"
 #include "daemon/app/operator_command.hpp"
 #include "daemon/app/pipeline_snapshot.hpp"
 #include "daemon/app/rt_loop.hpp"
@@ -47,7 +48,7 @@ class Pipeline : public RtStage {
  public:
   // sky: published by the SkyService (may be null in tests: no target). logger may be null.
   Pipeline(PipelineQueues& queues, const config::DaemonConfig& config, const Seqlock<SkySnapshot>* sky,
-           telemetry::TelemetryLogger* logger);
+           telemetry::TelemetryLogger* logger, CalibrationQueues* calibration = nullptr);
   ~Pipeline() override;
   std::int64_t tick(const TickInfo& info) noexcept override;
   bool snapshot(PipelineSnapshot& out) const noexcept { return published_.load(out); }
@@ -71,6 +72,8 @@ class Pipeline : public RtStage {
   SkySnapshot sky_{};
   bool have_sky_ = false;
   telemetry::TelemetryLogger* logger_;
+  CalibrationQueues* calibration_;
+  bool mag_cal_requested_ = false;  // an operator asked; points flow while the mode is calibrating
   Eigen::Quaterniond q_imu_chip_to_elev_ = Eigen::Quaterniond::Identity();
 
   AzServoState az_state_{};

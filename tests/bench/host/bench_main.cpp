@@ -4,9 +4,12 @@
 // usage: pointing-bench [--scenario NAME[,NAME...]] [--duration S] [--seed N] [--out DIR]
 //                       [--sides ours,paper] [--daemon PATH] [--config FILE]... [--dxl-protocol 1|2]
 //                       [--no-plots] [--fault T:NAME]...
+#include <sched.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -37,6 +40,22 @@ fs::path self_dir() {
   std::error_code ec;
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
   return ec ? fs::current_path() : exe.parent_path();
+}
+
+// The fakes stand in for hardware, which answers in device time whatever else the computer runs.
+// On the shared build machine ordinary load would otherwise delay the fake MX-28's replies and the
+// I2C socket by tens of ms (daemon-side bus timeouts that no real bus has). So the bench's threads
+// (world loop and the fakes, which inherit the policy) run SCHED_FIFO below the daemon's RT loop
+// (config/bench.toml rt_priority = 80); SCHED_RESET_ON_FORK so the daemon child starts as an
+// ordinary process and sets its own priorities. Without the privilege the bench runs as before.
+constexpr int kFakeDevicePriority = 70;
+
+std::string raise_device_priority() {
+  sched_param sp{};
+  sp.sched_priority = kFakeDevicePriority;
+  if (::sched_setscheduler(0, SCHED_FIFO | SCHED_RESET_ON_FORK, &sp) != 0)
+    return fmt::format("fake devices at normal priority (SCHED_FIFO refused: {})", std::strerror(errno));
+  return fmt::format("fake devices at SCHED_FIFO {}", kFakeDevicePriority);
 }
 
 int usage() {
@@ -105,6 +124,7 @@ int main(int argc, char** argv) {
   if (configs.empty()) configs.push_back((source_dir / "config" / "bench.toml").string());
   out = fs::absolute(out);
   fs::create_directories(out);
+  std::fprintf(stderr, "pointing-bench: %s\n", raise_device_priority().c_str());
 
   auto wmm = pointing::sky::WmmModel::load((source_dir / "daemon" / "sky" / "data" / "WMM2025.COF").string());
   if (!wmm) {

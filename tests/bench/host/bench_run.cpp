@@ -21,6 +21,10 @@ namespace fs = std::filesystem;
 
 // The daemon needs a moment to open its devices; a run longer than this gives it that grace.
 constexpr double kDaemonStopGraceS = 3.0;
+// Status polls in the pre-flight phase (socket up? calibration done?).
+constexpr double kPreflightPollS = 0.25;
+
+enum class Phase { waiting_socket, calibrating, window };
 
 void sleep_until(std::int64_t t_mono_ns) {
   const timespec ts = ns_to_timespec(t_mono_ns);
@@ -34,6 +38,8 @@ SideReport run_side(const SideOptions& o, const sky::WmmModel& wmm) {
   SideReport side;
   side.algorithms = o.algorithms;
   fs::create_directories(o.out_dir / "logs");
+  // A fresh payload every run: no magnetometer calibration left from an earlier run in this directory.
+  fs::remove_all(o.out_dir / "state");
   fs::create_directories(o.out_dir / "state");
   const fs::path overlay = o.out_dir / "bench-side.toml";
   {
@@ -87,7 +93,6 @@ SideReport run_side(const SideOptions& o, const sky::WmmModel& wmm) {
   double max_lag_s = 0.0;
   const std::int64_t t0 = mono_now_ns();
   const auto step_ns = static_cast<std::int64_t>(o.world_dt_s * 1e9);
-  const auto steps = static_cast<std::int64_t>(o.scenario.duration_s / o.world_dt_s);
   std::size_t next_fault = 0;
   auto faults = o.scenario.faults;
   std::sort(faults.begin(), faults.end());
@@ -97,30 +102,94 @@ SideReport run_side(const SideOptions& o, const sky::WmmModel& wmm) {
       throw std::invalid_argument("unknown fault \"" + f.second + "\"");
     }
   }
+  // Pre-flight phase first (no daemon: straight to the window), then the measured window.
+  Phase phase = daemon ? Phase::waiting_socket : Phase::window;
+  double phase_start_s = 0.0;  // world time the current phase began
+  double window_start_s = 0.0;
+  double next_preflight_poll_s = 0.0;
   double next_record_s = 0.0;
   double next_status_s = o.status_period_s;
-  for (std::int64_t k = 0; k < steps; ++k) {
+  host.set_gps_last_fix_replay(phase != Phase::window);
+  auto start_window = [&](double t_s) {
+    phase = Phase::window;
+    window_start_s = t_s;
+    next_status_s = o.status_period_s;
+    host.set_gps_last_fix_replay(false);
+  };
+  for (std::int64_t k = 0;; ++k) {
     // Real time: step k happens at t0 + k·dt; a late world catches up without sleeping.
     const std::int64_t due = t0 + k * step_ns;
     const std::int64_t now = mono_now_ns();
     if (now < due) sleep_until(due);
     max_lag_s = std::max(max_lag_s, static_cast<double>(now - due) * 1e-9);
-    while (next_fault < faults.size() && faults[next_fault].first <= world.truth().t_s) {
-      host.inject_fault(faults[next_fault++].second);
+    const double t_run_s = world.truth().t_s - window_start_s;  // window time (while in the window)
+    if (phase == Phase::window) {
+      if (t_run_s >= o.scenario.duration_s - 0.5 * o.world_dt_s) break;
+      while (next_fault < faults.size() && faults[next_fault].first <= t_run_s) {
+        host.inject_fault(faults[next_fault++].second);
+      }
     }
     host.actuate(world);
     world.step();
     host.feed(world);
     const Truth& tr = world.truth();
-    if (tr.t_s + 1e-9 >= next_record_s) {
+    if (phase != Phase::window) {
+      if (tr.t_s < next_preflight_poll_s) continue;
+      next_preflight_poll_s = tr.t_s + kPreflightPollS;
+      if (auto ended = daemon->poll()) {
+        side.exit_status = ended->exit_status;
+        side.note =
+            fmt::format("daemon exited in the pre-flight phase at t = {:.1f} s (status {}, signal {})",
+                        tr.t_s, ended->exit_status.value_or(-1), ended->signal.value_or(0));
+        break;
+      }
+      if (phase == Phase::waiting_socket) {
+        // Ready once the daemon has finished its start-up (gyro capture: state "calibrating", then
+        // "init"); a calibrate sent during the start-up capture is lost by the daemon's mode logic.
+        const auto reply = status_request(sock.string(), R"({"cmd":"status"})", 200);
+        const auto j = reply ? nlohmann::json::parse(*reply, nullptr, false) : nlohmann::json();
+        const std::string state = j.is_object() ? j.value("state", std::string()) : std::string();
+        const bool answered = reply.has_value();
+        const bool settled =
+            answered && state != "calibrating" && (state != "init" || tr.t_s > o.socket_wait_s);
+        if (settled && o.calibrate) {
+          status_request(sock.string(), R"({"cmd":"calibrate"})", 500);
+          phase = Phase::calibrating;
+          phase_start_s = tr.t_s;
+        } else if (settled) {
+          start_window(tr.t_s);
+        } else if (tr.t_s > o.socket_wait_s) {
+          side.note = "the status socket never answered in the pre-flight phase";
+          start_window(tr.t_s);
+        }
+      } else {  // calibrating
+        auto reply = status_request(sock.string(), R"({"cmd":"status"})", 200);
+        const auto j = reply ? nlohmann::json::parse(*reply, nullptr, false) : nlohmann::json();
+        const nlohmann::json cal =
+            j.is_object() ? j.value("calibration_service", nlohmann::json()) : nlohmann::json();
+        const bool finished = cal.is_object() && cal.value("active", true) == false &&
+                              cal.contains("last_result") && cal["last_result"].is_string();
+        if (finished || tr.t_s - phase_start_s > o.calibration_timeout_s) {
+          side.calibration_s = tr.t_s - phase_start_s;
+          side.calibration_result =
+              finished ? cal["last_result"].get<std::string>()
+                       : fmt::format("timeout: not finished after {:.0f} s", o.calibration_timeout_s);
+          side.calibration_ok = finished && side.calibration_result->rfind("ok", 0) == 0;
+          start_window(tr.t_s);
+        }
+      }
+      continue;
+    }
+    const double t_s = tr.t_s - window_start_s;
+    if (t_s + 1e-9 >= next_record_s) {
       next_record_s += o.record_period_s;
-      series.push_back(TruthSample{tr.t_s, tr.error_deg, tr.boresight_ned, tr.target_ned});
+      series.push_back(TruthSample{t_s, tr.error_deg, tr.boresight_ned, tr.target_ned});
       csv << fmt::format("{:.3f},{:.5f},{:.5f},{:.5f},{:.5f},{:.5f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f}\n",
-                         tr.t_s, tr.error_deg, tr.boresight_az_deg, tr.boresight_el_deg, tr.target_az_deg,
+                         t_s, tr.error_deg, tr.boresight_az_deg, tr.boresight_el_deg, tr.target_az_deg,
                          tr.target_el_deg, tr.base_heading_deg, tr.base_pitch_deg, tr.base_roll_deg,
                          tr.az_joint_deg, tr.el_joint_deg);
     }
-    if (daemon && tr.t_s >= next_status_s) {
+    if (daemon && t_s >= next_status_s) {
       next_status_s += o.status_period_s;
       if (auto reply = status_request(sock.string(), R"({"cmd":"status"})", 200)) {
         auto j = nlohmann::json::parse(*reply, nullptr, false);
@@ -129,7 +198,7 @@ SideReport run_side(const SideOptions& o, const sky::WmmModel& wmm) {
       if (auto ended = daemon->poll()) {
         side.exit_status = ended->exit_status;
         side.note = fmt::format("daemon exited early at t = {:.1f} s (status {}, signal {}); see daemon.log",
-                                tr.t_s, ended->exit_status.value_or(-1), ended->signal.value_or(0));
+                                t_s, ended->exit_status.value_or(-1), ended->signal.value_or(0));
         break;
       }
     }
@@ -163,6 +232,7 @@ SideReport run_side(const SideOptions& o, const sky::WmmModel& wmm) {
                                                               {"gps_bursts", dc.gps_bursts},
                                                               {"pwm_frames_valid", dc.pwm_frames_valid},
                                                               {"world_max_lag_s", max_lag_s},
+                                                              {"preflight_s", window_start_s},
                                                               {"ground_hits", world.ground_hits()},
                                                               {"gusts", world.base_motion().gusts_started}}
                                                    .dump(2)

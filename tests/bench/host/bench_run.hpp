@@ -24,10 +24,18 @@ struct SideOptions {
   double world_dt_s = 1e-3;       // world step (≥ 1 kHz)
   double record_period_s = 0.01;  // truth samples for the report (100 Hz)
   double status_period_s = 1.0;   // daemon status polls
+  // Pre-flight phase, outside duration_s: as the payload team would before launch, send
+  // {"cmd":"calibrate"} and wait for the daemon's magnetometer calibration to finish (bounded).
+  bool calibrate = true;
+  double socket_wait_s = 10.0;          // for the status socket, and for the daemon to leave "init"
+  double calibration_timeout_s = 60.0;  // a full turn at ~20 °/s is 18 s; 60 s bounds a stuck one
 };
 
-// Runs in real time for scenario.duration_s. Writes truth.csv, status.json (last daemon status),
-// daemon.log and the daemon's logs/ and state/ under out_dir. Throws at start-up failures.
+// Runs in real time: the pre-flight phase (status socket, calibration; the GPS replays its last
+// fix below 18 km meanwhile, DeviceHost::set_gps_last_fix_replay), then the measured window of
+// scenario.duration_s, whose truth alone enters the report; fault times count from its start. Writes
+// truth.csv, status.json (last daemon status), daemon.log and the daemon's logs/ and state/ under out_dir.
+// Throws at start-up failures.
 SideReport run_side(const SideOptions& options, const sky::WmmModel& wmm);
 
 }  // namespace pointing::bench

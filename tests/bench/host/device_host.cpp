@@ -1,5 +1,6 @@
 #include "tests/bench/host/device_host.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -23,6 +24,9 @@ constexpr std::uint16_t kSupplyX10 = 120;
 constexpr std::uint8_t kServoTempC = 40;
 // The PWM servo reads one frame every 3 ms (333 Hz, HARDWARE.md §7.2); poll the sysfs files that often.
 constexpr int kPwmPollEveryTicks = 3;
+// The last height at which the simulated SiRF StarIII still fixes: just under the emitter's 18 km
+// limit (NmeaEmitterConfig::max_fix_height_m; HARDWARE.md §8.1).
+constexpr double kLastFixHeightM = 17'999.0;
 
 void replace_symlink(const fs::path& link, const fs::path& target) {
   std::error_code ec;
@@ -166,6 +170,7 @@ void DeviceHost::feed(const World& world) {
     last_gps_second_ = second;
     fakes::gps::FakeGpsState g = in.gps;
     g.utc_unix_ns = second * 1'000'000'000LL;
+    if (gps_last_fix_replay_) g.height_hae_m = std::min(g.height_hae_m, kLastFixHeightM);
     if (gps_->emit(g)) ++gps_bursts_;
   }
 }

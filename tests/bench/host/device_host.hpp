@@ -60,6 +60,12 @@ class DeviceHost {
   // The world's state → the fakes (chip inputs, MX-28 present registers, GPS at 1 Hz of sim time).
   void feed(const World& world);
   DeviceCounters counters() const;
+  // While on, the fake receiver keeps reporting the fix it had as the payload crossed 18 km (the
+  // height held just below the receiver's limit; time and horizontal position current). The bench
+  // turns it on for the pre-flight phase only: a flight daemon is started on the ground and carries
+  // GPS time over above 18 km (daemon/sky/time_source.hpp); a freshly started bench daemon at 30 km
+  // would otherwise never see a time. Below 18 km it changes nothing.
+  void set_gps_last_fix_replay(bool on) { gps_last_fix_replay_ = on; }
   // Fault hooks for the reliability scenarios. Names: imu_silent, imu_back, imu_brownout, hmc_silent,
   // hmc_back, dxl_silent, dxl_back, dxl_power_cycle, gps_hangup, gps_back. False: unknown name.
   bool inject_fault(const std::string& name);
@@ -82,6 +88,7 @@ class DeviceHost {
   models::Mx28Mode applied_mode_ = models::Mx28Mode::torque_off;
   bool mode_applied_ = false;
   std::int64_t last_gps_second_ = -1;
+  bool gps_last_fix_replay_ = false;
   std::uint64_t gps_bursts_ = 0;
   std::uint64_t pwm_valid_ = 0;
   int pwm_poll_divider_ = 0;

@@ -67,7 +67,8 @@ PointingMetrics compute_metrics(const std::vector<TruthSample>& series, double c
     }
   }
 
-  if (settle_s < 0.0) settle_s = m.acquire_s.value_or(0.0);
+  const bool auto_settle = settle_s < 0.0;
+  if (auto_settle) settle_s = m.acquire_s.value_or(0.0);
   std::vector<TruthSample> settled;
   for (const TruthSample& s : series) {
     if (s.t_s - series.front().t_s >= settle_s) settled.push_back(s);
@@ -101,7 +102,16 @@ PointingMetrics compute_metrics(const std::vector<TruthSample>& series, double c
   m.within_0p5_frac = static_cast<double>(in_band) / n;
   m.within_fov_frac = static_cast<double>(in_fov) / n;
   m.fov_loss_max_s = loss_max;
-  m.stability_rms_deg = stability_rms_deg(settled, camera_period_s, &m.centroids_deg);
+  // The camera's first frame: with the automatic settle, once acquisition is confirmed (in the band
+  // for kAcquireHoldS), not at the band's edge mid-transient — the paper images a tracked target,
+  // and a reference frame taken while still converging would count the convergence as instability.
+  double frames_from_s = settle_s;
+  if (auto_settle && m.acquire_s) frames_from_s = *m.acquire_s + kAcquireHoldS;
+  std::vector<TruthSample> imaged;
+  for (const TruthSample& s : settled) {
+    if (s.t_s - series.front().t_s + 1e-9 >= frames_from_s) imaged.push_back(s);
+  }
+  m.stability_rms_deg = stability_rms_deg(imaged, camera_period_s, &m.centroids_deg);
   return m;
 }
 

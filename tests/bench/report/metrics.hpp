@@ -50,7 +50,8 @@ std::optional<double> stability_rms_deg(const std::vector<TruthSample>& series, 
 
 // Accuracy and the time-based metrics over samples with t ≥ settle_s (acquisition excluded from the
 // accuracy figures; settle_s < 0: from the acquisition time, or the whole run if never acquired);
-// acquire_s from the first sample.
+// acquire_s from the first sample. With the automatic settle the stability's camera frames start
+// once acquisition is confirmed (acquire_s + the 2 s hold), the accuracy figures at acquire_s.
 PointingMetrics compute_metrics(const std::vector<TruthSample>& series, double camera_period_s,
                                 double settle_s);
 

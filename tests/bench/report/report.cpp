@@ -14,6 +14,8 @@ std::string cell(const nlohmann::ordered_json& v) {
   if (v.is_null()) return "—";
   if (v.is_number_integer()) return fmt::format("{}", v.get<long long>());
   if (v.is_number()) return fmt::format("{:.4g}", v.get<double>());
+  if (v.is_boolean()) return v.get<bool>() ? "yes" : "no";
+  if (v.is_string()) return v.get<std::string>().substr(0, 13);
   return v.dump();
 }
 
@@ -55,7 +57,10 @@ nlohmann::ordered_json side_json(const SideReport& s) {
                                 {"latency_p99_us", opt(s.latency_p99_us)},
                                 {"cpu_s", opt(s.cpu_s)},
                                 {"peak_rss_mb", opt(s.peak_rss_mb)},
-                                {"faults", opt(s.faults)}};
+                                {"faults", opt(s.faults)},
+                                {"calibration_s", opt(s.calibration_s)},
+                                {"calibration_ok", opt(s.calibration_ok)},
+                                {"calibration_result", opt(s.calibration_result)}};
 }
 
 nlohmann::ordered_json run_json(const RunReport& run) {

@@ -23,7 +23,12 @@ struct SideReport {
   std::optional<double> peak_rss_mb;
   std::optional<long long> faults;
   std::optional<int> exit_status;  // daemon's exit status (null while running / killed by the bench)
-  std::string note;                // why a side is incomplete (daemon missing, crashed, ...)
+  // The pre-flight calibration phase (outside duration_s): how long the daemon's magnetometer
+  // calibration took, whether it said "ok", and its last_result text. Null when it was not run.
+  std::optional<double> calibration_s;
+  std::optional<bool> calibration_ok;
+  std::optional<std::string> calibration_result;
+  std::string note;  // why a side is incomplete (daemon missing, crashed, ...)
 };
 
 struct RunReport {

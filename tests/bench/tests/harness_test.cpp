@@ -65,6 +65,18 @@ TEST(BenchHarness, StandInDaemonEndToEnd) {
     EXPECT_GT(s["peak_rss_mb"].get<double>(), 8.0) << side;
     EXPECT_GE(s["cpu_s"].get<double>(), 0.0) << side;
     EXPECT_FALSE(s["accuracy_rms_deg"].is_null()) << side;
+    // The pre-flight phase sent calibrate and waited for the result, outside the 4 s window.
+    EXPECT_EQ(s["calibration_ok"], true) << side;
+    EXPECT_EQ(s["calibration_result"], "ok: stand-in") << side;
+    EXPECT_LT(s["calibration_s"].get<double>(), 5.0) << side;
+  }
+  // The measured window is duration_s long whatever the pre-flight phase took (100 Hz truth rows).
+  {
+    std::ifstream truth(out / "ours" / "truth.csv");
+    std::string line;
+    int rows = -1;  // header
+    while (std::getline(truth, line)) ++rows;
+    EXPECT_NEAR(rows, 400, 2);
   }
   // The paper side's overlay reached the process.
   EXPECT_TRUE(fs::exists(out / "paper" / "status.json"));
@@ -82,7 +94,7 @@ TEST(BenchEndToEnd, RealDaemonShortFloat) {
   const fs::path out = temp_out("e2e");
   int status = 0;
   const std::string cmd = bin_dir() +
-                          "/pointing-bench --scenario float --duration 15 --seed 11 --no-plots --out " +
+                          "/pointing-bench --scenario float --duration 10 --seed 11 --no-plots --out " +
                           out.string() + " 2>/dev/null";
   const std::string stdout_text = run(cmd, &status);
   ASSERT_EQ(status, 0) << stdout_text;
@@ -92,6 +104,11 @@ TEST(BenchEndToEnd, RealDaemonShortFloat) {
     EXPECT_FALSE(j[side]["loop_period_p99_us"].is_null())
         << side << ": no loop timing from the status socket";
     EXPECT_FALSE(j[side]["accuracy_rms_deg"].is_null()) << side;
+    EXPECT_FALSE(j[side]["calibration_s"].is_null()) << side << ": no pre-flight calibration phase";
+    // At 30 km the receiver never fixes; the daemon must be flying on the time it held over from the
+    // pre-flight fix, never on the machine's clock (a wrong sky).
+    const auto st = nlohmann::json::parse(std::ifstream(out / side / "status.json"));
+    EXPECT_NE(st["sky"]["utc_source"], "system_clock_fallback") << side;
   }
   fs::remove_all(out);
 }

@@ -85,6 +85,24 @@ TEST(Metrics, AcquisitionAndFovLoss) {
   EXPECT_NEAR(*settled.accuracy_max_deg, 8.0, 1e-9);
 }
 
+// Automatic settle: the first camera frame is taken once acquisition is confirmed (0.5° band held
+// 2 s), so a converging 0.45° transient at the band's edge is not the stability reference; accuracy
+// still counts it.
+TEST(Metrics, StabilityFramesStartWhenAcquisitionIsConfirmed) {
+  const auto s = series(60.0, 0.01, [](double t) {
+    if (t < 5.0) return 3.0;
+    if (t < 5.5) return 0.45;
+    return 0.05;
+  });
+  const PointingMetrics m = compute_metrics(s, 5.0, -1.0);
+  EXPECT_NEAR(*m.acquire_s, 5.0, 0.011);
+  EXPECT_NEAR(*m.stability_rms_deg, 0.0, 1e-6);
+  EXPECT_NEAR(*m.accuracy_max_deg, 0.45, 1e-9);
+  // From the band's edge instead, the transient is the reference: every later frame is 0.4° off.
+  const PointingMetrics edge = compute_metrics(s, 5.0, 5.0);
+  EXPECT_NEAR(*edge.stability_rms_deg, 0.4, 1e-6);
+}
+
 TEST(Metrics, NeverAcquiredIsNull) {
   const auto s = series(30.0, 0.01, [](double) { return 3.0; });
   const PointingMetrics m = compute_metrics(s, 5.0, -1.0);

@@ -2,6 +2,8 @@
 // with cwd = the run directory, arguments, device paths, status socket, SIGTERM, rusage). It is not
 // the daemon and never flies the gimbal. It answers {"cmd":"status"} with fixed loop timing and
 // reports as faults.bench_standin.missing any device path config/bench.toml names that is absent.
+// {"cmd":"calibrate"} is acknowledged and reported finished at once (calibration_service.last_result
+// "ok: stand-in"), so the harness's pre-flight phase can be tested without the real fit.
 #include <poll.h>
 #include <signal.h>
 #include <sys/socket.h>
@@ -50,6 +52,7 @@ int main(int argc, char** argv) {
   ::unlink(socket_path.c_str());
   if (::bind(lfd, reinterpret_cast<sockaddr*>(&addr), sizeof(addr)) != 0 || ::listen(lfd, 4) != 0) return 4;
   std::vector<char> ballast(8 << 20, 1);  // 8 MiB touched: the harness must see it in peak RSS
+  bool calibrated = false;
   while (!g_stop) {
     pollfd p{lfd, POLLIN, 0};
     if (::poll(&p, 1, 50) <= 0) continue;
@@ -58,13 +61,16 @@ int main(int argc, char** argv) {
     char buf[512];
     const ssize_t n = ::read(c, buf, sizeof(buf));
     if (n > 0) {
-      char reply[512];
+      if (std::string(buf, static_cast<std::size_t>(n)).find("\"calibrate\"") != std::string::npos)
+        calibrated = true;
+      char reply[768];
       std::snprintf(
           reply, sizeof(reply),
           "{\"ok\":true,\"algorithms\":\"%s\",\"loop\":{\"period\":{\"p50_us\":5000,\"p99_us\":5123.5,"
           "\"max_us\":6000},\"latency\":{\"p99_us\":321}},\"faults\":{\"bench_standin\":{\"missing\":%d},"
-          "\"status_socket\":{\"requests\":%zd}}}\n",
-          paper ? "paper" : "ours", missing, n);
+          "\"status_socket\":{\"requests\":%zd}},\"calibration_service\":{\"active\":false,"
+          "\"last_result\":%s}}\n",
+          paper ? "paper" : "ours", missing, n, calibrated ? "\"ok: stand-in\"" : "null");
       (void)::write(c, reply, std::strlen(reply));
     }
     ::close(c);

@@ -6,7 +6,11 @@ target_compile_options(pointing_options INTERFACE
 target_include_directories(pointing_options INTERFACE ${CMAKE_SOURCE_DIR})
 target_compile_features(pointing_options INTERFACE cxx_std_20)
 # GCC 12 at -O2/-O3 raises false -Wnull-dereference inside Boost.Asio 1.74 (scheduler.ipp), so that
-# warning is not in the set above.
+# warning is not in the set above; and false -Wrestrict on `"literal" + std::string` inside
+# libstdc++ (GCC bug 105329), so that one is switched off.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  target_compile_options(pointing_options INTERFACE -Wno-restrict)
+endif()
 if(POINTING_BUILD_FUZZERS)
   # Instrument every library for coverage, so the fuzzers see the code they call (the fuzzer
   # binaries themselves add -fsanitize=fuzzer for libFuzzer's main).

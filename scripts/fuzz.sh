@@ -7,7 +7,8 @@ here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$here"
 seconds="${FUZZ_SECONDS:-30}"
 cmake --preset fuzz >/dev/null
-mapfile -t targets < <(cmake --build build-fuzz --target help | sed -n 's/^\(fuzz_[a-z0-9_]*\): .*/\1/p')
+# Every libFuzzer target is named *fuzz* (pointing_add_fuzzer).
+mapfile -t targets < <(cmake --build build-fuzz --target help | sed -n 's/^\([a-z0-9_]*fuzz[a-z0-9_]*\): .*/\1/p' | sort -u)
 if [ ${#targets[@]} -eq 0 ]; then
   echo "fuzz: no fuzz targets defined"
   exit 0
@@ -18,7 +19,9 @@ for t in "${targets[@]}"; do
   corpus="build-fuzz/corpus/$t"
   mkdir -p "$corpus"
   seeds=()
-  for d in tests/fuzz/*/corpus_"${t#fuzz_}" tests/fuzz/*/corpus; do [ -d "$d" ] && seeds+=("$d"); done
+  # A target's seed corpus is the corpus/ folder next to its CMakeLists.txt, when it has one.
+  src_dir=$(grep -l "NAME $t" tests/*/CMakeLists.txt tests/*/*/CMakeLists.txt 2>/dev/null | head -n 1 | xargs -r dirname)
+  for d in "$src_dir"/corpus "$src_dir"/corpus_*; do [ -n "$src_dir" ] && [ -d "$d" ] && seeds+=("$d"); done
   echo "fuzz: $t for ${seconds}s"
   if ! (cd build-fuzz && "./bin/$t" -max_total_time="$seconds" -timeout=5 -rss_limit_mb=1024 \
         -print_final_stats=1 "corpus/$t" "${seeds[@]/#/$here/}" 2>&1 | tail -n 12); then

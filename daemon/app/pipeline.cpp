@@ -19,8 +19,9 @@ float deg(double rad) { return static_cast<float>(rad * kRadToDeg); }
 double wrap_pi(double a) { return std::remainder(a, 2.0 * 3.14159265358979323846); }
 
 void copy_text(char* dst, std::size_t n, const char* src) {
-  std::memset(dst, 0, n);
-  std::strncpy(dst, src, n - 1);
+  const std::size_t len = std::min(std::strlen(src), n - 1);
+  std::memcpy(dst, src, len);
+  std::memset(dst + len, 0, n - len);
 }
 }  // namespace
 

@@ -22,8 +22,9 @@ std::int64_t system_utc_ns() {
 }
 
 void set_name(SkySnapshot& s, const std::string& name) {
-  std::memset(s.target_name, 0, sizeof(s.target_name));
-  std::strncpy(s.target_name, name.c_str(), sizeof(s.target_name) - 1);
+  const std::size_t len = std::min(name.size(), sizeof(s.target_name) - 1);
+  std::memcpy(s.target_name, name.data(), len);
+  std::memset(s.target_name + len, 0, sizeof(s.target_name) - len);
 }
 }  // namespace
 

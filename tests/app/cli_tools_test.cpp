@@ -136,5 +136,38 @@ TEST(PointingctlLog, ExportsTheDaemonsOwnTelemetry) {
   EXPECT_EQ(brc, 2);
 }
 
+// Issue 7: a daemon killed with SIGKILL mid-flight loses at most ~1 s of ticks, and what the
+// reader recovers is gap-free up to the last synced record.
+TEST(DaemonTelemetry, SigkillLosesLessThanOneSecond) {
+  DaemonProcess d("loop_rate_hz = 200\n");
+  ASSERT_TRUE(d.wait_ready(2000ms)) << d.stderr_text();
+  std::this_thread::sleep_for(2500ms);
+  timespec ts{};
+  ::clock_gettime(CLOCK_MONOTONIC, &ts);
+  const std::int64_t t_kill_ns = ts.tv_sec * 1'000'000'000LL + ts.tv_nsec;
+  auto rc = d.signal_and_wait(SIGKILL, 1000ms);
+  ASSERT_TRUE(rc);
+  std::string files;
+  for (const auto& e : std::filesystem::directory_iterator(d.dir() / "logs")) files += " " + e.path().string();
+  auto [erc, out] = run_command(bin_dir() + "/pointingctl log export" + files + " --csv --fields tick.tick,tick.t_mono_ns");
+  EXPECT_EQ(erc, 0) << out.substr(0, 400);
+  std::stringstream ss(out);
+  long long last_tick = -1, last_t = 0;
+  int gaps = 0, rows = 0;
+  for (std::string line; std::getline(ss, line);) {
+    if (line.rfind("tick,", 0) != 0) continue;
+    auto f = split(line);
+    ASSERT_EQ(f.size(), 4U) << line;
+    const long long tick = std::stoll(f[2]);
+    if (last_tick >= 0 && tick != last_tick + 1) ++gaps;
+    last_tick = tick;
+    last_t = std::stoll(f[3]);
+    ++rows;
+  }
+  EXPECT_GT(rows, 200) << "at least one second of ticks recovered";
+  EXPECT_EQ(gaps, 0);
+  EXPECT_LT(t_kill_ns - last_t, 1'000'000'000LL) << "lost " << (t_kill_ns - last_t) / 1e6 << " ms of ticks";
+}
+
 }  // namespace
 }  // namespace pointing::testing

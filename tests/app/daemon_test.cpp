@@ -232,6 +232,24 @@ TEST(Cli, PointingctlStatusPrintsTheDaemonsJson) {
   EXPECT_EQ(trc, 0) << tout;
 }
 
+TEST(Install, StagesEverythingTheServiceNeeds) {
+  const char* src = std::getenv("POINTING_SOURCE_DIR");
+  ASSERT_NE(src, nullptr);
+  auto dir = make_temp_dir();
+  auto [rc, out] = run_command("DESTDIR=" + dir.string() + " POINTING_BUILD_DIR=" + bin_dir() + "/.. bash " +
+                               std::string(src) + "/scripts/install.sh");
+  ASSERT_EQ(rc, 0) << out;
+  for (const char* f : {"/usr/local/bin/pointingd", "/usr/local/bin/pointingctl", "/usr/local/share/pointingd/WMM2025.COF",
+                        "/etc/pointingd/pointingd.toml", "/etc/systemd/system/pointingd.service",
+                        "/usr/lib/sysusers.d/pointingd.conf", "/etc/udev/rules.d/99-pointingd-ftdi-latency.rules"}) {
+    EXPECT_TRUE(std::filesystem::exists(dir.string() + f)) << f;
+  }
+  // The installed config is valid and points the WMM file where install put it.
+  auto [crc, cout_] = run_command(bin_dir() + "/pointingd --check-config " + dir.string() + "/etc/pointingd/pointingd.toml");
+  EXPECT_EQ(crc, 0) << cout_;
+  std::filesystem::remove_all(dir);
+}
+
 TEST(Systemd, UnitVerifies) {
   const char* src = std::getenv("POINTING_SOURCE_DIR");
   ASSERT_NE(src, nullptr);

@@ -11,31 +11,65 @@
 
 namespace pointing::estimate {
 
-std::optional<MagCalibration> fit_ellipsoid(const std::vector<Eigen::Vector3d>& raw_ut,
-                                            const MagFitInputs& inputs, MagFitError* error) {
-  auto fail = [error](MagFitError e) {
-    if (error != nullptr) {
-      *error = e;
-    }
-    return std::nullopt;
-  };
-  const auto n = static_cast<Eigen::Index>(raw_ut.size());
-  if (n < 9) {
-    return fail(MagFitError::too_few_samples);
-  }
-  // Centre the data first (conditioning), fit the quadric in the shifted coordinates.
+namespace {
+
+constexpr double kRadToDeg = 180.0 / std::numbers::pi;
+
+// Relative singular-value floor of the least-squares designs: below it a direction of the parameter
+// space is not constrained by the samples (the data are conditioned to unit scale first).
+constexpr double kSingularFloor = 1e-6;
+
+// Largest angle between the samples' plane normal and the caller's spin axis still taken as soft-iron
+// tilt of the plane: |S₂₀|, |S₂₁| of a few % (the bench's 0.005, the tests' random ≤ 0.05) tilt it by
+// ≤ 3°; 10° leaves margin for a base a few degrees off level.
+constexpr double kMaxPlaneTiltDeg = 10.0;
+
+struct SampleMoments {
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  double scale = 0.0;  // largest distance from the mean, µT
+  // Covariance eigen-decomposition, eigenvalues ascending: column 0 is the best-fit plane's normal.
+  Eigen::Vector3d variances_ut2 = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d axes = Eigen::Matrix3d::Identity();
+};
+
+SampleMoments moments(const std::vector<Eigen::Vector3d>& raw_ut) {
+  SampleMoments m;
   for (const auto& v : raw_ut) {
-    mean += v;
+    m.mean += v;
   }
-  mean /= static_cast<double>(n);
-  double scale = 0.0;
+  m.mean /= static_cast<double>(raw_ut.size());
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
   for (const auto& v : raw_ut) {
-    scale = std::max(scale, (v - mean).norm());
+    m.scale = std::max(m.scale, (v - m.mean).norm());
+    cov += (v - m.mean) * (v - m.mean).transpose();
   }
-  if (!(scale > 0.0)) {
-    return fail(MagFitError::singular);
-  }
+  cov /= static_cast<double>(raw_ut.size());
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
+  m.variances_ut2 = eig.eigenvalues().cwiseMax(0.0);
+  m.axes = eig.eigenvectors();
+  return m;
+}
+
+bool finite(const MagCalibration& c) {
+  return c.offset_ut.allFinite() && c.soft_iron_inv.allFinite() && std::isfinite(c.residual_rms_ut) &&
+         std::isfinite(c.fitted_field_ut) && std::isfinite(c.inclination_deg) && c.spin_axis_chip.allFinite();
+}
+
+void fill_provenance(MagCalibration& cal, const MagFitInputs& inputs, std::size_t n, double spread_ut) {
+  cal.created_unix_s = inputs.created_unix_s;
+  cal.samples = static_cast<std::uint32_t>(n);
+  cal.wmm_field_ut = inputs.wmm_field_ut;
+  cal.wmm_inclination_deg = inputs.wmm_inclination_deg;
+  cal.out_of_plane_spread_ut = spread_ut;
+}
+
+// General 9-parameter quadric in the centred, scaled coordinates.
+std::optional<MagCalibration> fit_quadric(const std::vector<Eigen::Vector3d>& raw_ut,
+                                          const MagFitInputs& inputs, const SampleMoments& mom,
+                                          MagFitError& error) {
+  const auto n = static_cast<Eigen::Index>(raw_ut.size());
+  const Eigen::Vector3d& mean = mom.mean;
+  const double scale = mom.scale;
   Eigen::MatrixXd design(n, 9);
   for (Eigen::Index i = 0; i < n; ++i) {
     const Eigen::Vector3d p = (raw_ut[static_cast<std::size_t>(i)] - mean) / scale;
@@ -44,22 +78,25 @@ std::optional<MagCalibration> fit_ellipsoid(const std::vector<Eigen::Vector3d>& 
   }
   const Eigen::JacobiSVD<Eigen::MatrixXd> svd(design, Eigen::ComputeThinU | Eigen::ComputeThinV);
   const auto& sv = svd.singularValues();
-  if (sv(8) < 1e-6 * sv(0)) {
-    return fail(MagFitError::singular);  // e.g. a single level turn: the samples span only a circle
+  if (!(sv(8) >= kSingularFloor * sv(0))) {
+    error = MagFitError::singular;
+    return std::nullopt;  // e.g. a single level turn: the samples span only a circle
   }
   const Eigen::Matrix<double, 9, 1> c = svd.solve(Eigen::VectorXd::Ones(n));
   Eigen::Matrix3d m;
   m << c(0), c(3), c(4), c(3), c(1), c(5), c(4), c(5), c(2);
   const Eigen::Vector3d v(c(6), c(7), c(8));
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig_m(m);
-  if (eig_m.eigenvalues().minCoeff() <= 0.0) {
-    return fail(MagFitError::not_an_ellipsoid);
+  if (!(eig_m.eigenvalues().minCoeff() > 0.0)) {
+    error = MagFitError::not_an_ellipsoid;
+    return std::nullopt;
   }
   // (p − p0)ᵀ M (p − p0) = 1 + p0ᵀ M p0 with p0 = −M⁻¹ v.
   const Eigen::Vector3d p0 = -m.ldlt().solve(v);
   const double k = 1.0 + p0.dot(m * p0);
   if (!(k > 0.0)) {
-    return fail(MagFitError::not_an_ellipsoid);
+    error = MagFitError::not_an_ellipsoid;
+    return std::nullopt;
   }
   // Back to µT: x = mean + scale·p, so (x − x0)ᵀ (M / (k·scale²)) (x − x0) = 1.
   const Eigen::Matrix3d shape = m / (k * scale * scale);
@@ -75,11 +112,7 @@ std::optional<MagCalibration> fit_ellipsoid(const std::vector<Eigen::Vector3d>& 
   cal.offset_ut = mean + scale * p0;
   cal.soft_iron_inv = target_field * sqrt_shape;
   cal.field_ut = target_field;
-  cal.created_unix_s = inputs.created_unix_s;
-  cal.samples = static_cast<std::uint32_t>(n);
-  cal.wmm_field_ut = inputs.wmm_field_ut;
   cal.fitted_field_ut = fitted_field;
-  cal.wmm_inclination_deg = inputs.wmm_inclination_deg;
   double sq = 0.0;
   Eigen::Vector3d mean_corrected = Eigen::Vector3d::Zero();
   double horizontal_sum = 0.0;
@@ -92,10 +125,175 @@ std::optional<MagCalibration> fit_ellipsoid(const std::vector<Eigen::Vector3d>& 
   cal.residual_rms_ut = std::sqrt(sq / static_cast<double>(n));
   // Inclination (dip, down positive) of the corrected field for a level azimuth frame (FRD: +z down).
   mean_corrected /= static_cast<double>(n);
-  cal.inclination_deg =
-      std::atan2(mean_corrected.z(), horizontal_sum / static_cast<double>(n)) * 180.0 / std::numbers::pi;
-  cal.valid = true;
+  cal.inclination_deg = std::atan2(mean_corrected.z(), horizontal_sum / static_cast<double>(n)) * kRadToDeg;
   return cal;
+}
+
+// One level turn: a 5-parameter conic in the best-fit plane, identity along its normal.
+std::optional<MagCalibration> fit_planar(const std::vector<Eigen::Vector3d>& raw_ut,
+                                         const MagFitInputs& inputs, const SampleMoments& mom,
+                                         MagFitError& error) {
+  const auto n = static_cast<Eigen::Index>(raw_ut.size());
+  // A line (or a point) has no second in-plane direction: nothing to fit an ellipse to. A cloud no
+  // wider than the out-of-plane threshold is noise about a point (the axis did not turn), not a circle.
+  const double min_in_plane_ut = kMinOutOfPlaneSpreadUt;
+  if (!(mom.variances_ut2(1) >= kSingularFloor * mom.variances_ut2(2)) ||
+      !(std::sqrt(mom.variances_ut2(1)) >= min_in_plane_ut)) {
+    error = MagFitError::singular;
+    return std::nullopt;
+  }
+  Eigen::Vector3d normal = mom.axes.col(0);
+  if (normal.dot(inputs.spin_axis_down_chip) < 0.0) {
+    normal = -normal;
+  }
+  // Work in the spin frame (e1, e2, d), d = the spin axis down. Off-diagonal soft iron (S₂₀, S₂₁)
+  // tilts the traced plane off ⟂ d by a few degrees; the plane's normal n is kept apart from d so
+  // that the tilt becomes the soft iron's third column, not a leak of Z into the horizontal.
+  Eigen::Vector3d d = inputs.spin_axis_down_chip.normalized();
+  if (!d.allFinite() || !(normal.dot(d) > std::cos(kMaxPlaneTiltDeg / kRadToDeg))) {
+    d = normal;  // the given axis is not this chip's spin axis (mounting): trust the samples' plane
+  }
+  const Eigen::Vector3d e1 = (mom.axes.col(2) - mom.axes.col(2).dot(d) * d).normalized();
+  const Eigen::Vector3d e2 = d.cross(e1);
+  Eigen::Matrix3d frame;  // columns: spin-frame axes in chip axes
+  frame << e1, e2, d;
+  const double scale = mom.scale;
+  // 5-parameter conic of the samples projected on the plane ⟂ d: for raw = h + S·b with
+  // b = (H cos ψ, H sin ψ, Z) that projection is exactly the ellipse S₂·(H cos ψ, H sin ψ), S₂ the
+  // in-plane 2×2 block of S.
+  Eigen::MatrixXd design(n, 5);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const Eigen::Vector3d q = frame.transpose() * (raw_ut[static_cast<std::size_t>(i)] - mom.mean) / scale;
+    design.row(i) << q.x() * q.x(), q.y() * q.y(), 2.0 * q.x() * q.y(), 2.0 * q.x(), 2.0 * q.y();
+  }
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(design, Eigen::ComputeThinU | Eigen::ComputeThinV);
+  const auto& sv = svd.singularValues();
+  if (!(sv(4) >= kSingularFloor * sv(0))) {
+    error = MagFitError::singular;
+    return std::nullopt;
+  }
+  const Eigen::Matrix<double, 5, 1> c = svd.solve(Eigen::VectorXd::Ones(n));
+  Eigen::Matrix2d m;
+  m << c(0), c(2), c(2), c(1);
+  const Eigen::Vector2d v(c(3), c(4));
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig_m(m);
+  if (!(eig_m.eigenvalues().minCoeff() > 0.0)) {
+    error = MagFitError::not_an_ellipsoid;  // a hyperbola or parabola, not an ellipse
+    return std::nullopt;
+  }
+  const Eigen::Vector2d p0 = -m.ldlt().solve(v);
+  const double k = 1.0 + p0.dot(m * p0);
+  if (!(k > 0.0)) {
+    error = MagFitError::not_an_ellipsoid;
+    return std::nullopt;
+  }
+  const Eigen::Matrix2d shape = m / (k * scale * scale);
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(shape);
+  const double fitted_horizontal = 1.0 / std::sqrt(std::sqrt(eig.eigenvalues().prod()));
+  const bool wmm_given = inputs.wmm_field_ut > 0.0;
+  const double incl_rad = inputs.wmm_inclination_deg / kRadToDeg;
+  // WMM horizontal intensity H = F·cos I and vertical Z = F·sin I (dip down positive).
+  const double target_h = wmm_given ? inputs.wmm_field_ut * std::cos(incl_rad) : fitted_horizontal;
+  if (!(target_h > 0.0)) {
+    error = MagFitError::not_an_ellipsoid;  // |I| = 90°: no horizontal field to scale to
+    return std::nullopt;
+  }
+  // S₂ = (H·√shape)⁻¹, symmetric like the 3-D fit's.
+  const Eigen::Matrix2d s2 = (eig.eigenvectors() * eig.eigenvalues().cwiseSqrt().cwiseInverse().asDiagonal() *
+                              eig.eigenvectors().transpose()) /
+                             target_h;
+  // The plane's gradient along d: along-axis = g·in-plane + const, g = −n_⟂ / n_d. For a symmetric S
+  // the along-axis row (S₂₀, S₂₁) gives the third column (S₀₂, S₁₂) = S₂·g; S₂₂ is not observable
+  // from one turn and is taken as 1 (identity along the spin axis).
+  const Eigen::Vector3d n_spin = frame.transpose() * normal;
+  const Eigen::Vector2d g = -n_spin.head<2>() / n_spin.z();
+  Eigen::Matrix3d s_spin;
+  s_spin.topLeftCorner<2, 2>() = s2;
+  s_spin.topRightCorner<2, 1>() = s2 * g;
+  s_spin.bottomLeftCorner<1, 2>() = (s2 * g).transpose();
+  s_spin(2, 2) = 1.0;
+  const Eigen::FullPivLU<Eigen::Matrix3d> lu(s_spin);
+  if (!lu.isInvertible()) {
+    error = MagFitError::not_an_ellipsoid;
+    return std::nullopt;
+  }
+  // Centre of the traced ellipse (spin frame): in-plane centre and the plane's height there.
+  const Eigen::Vector3d mean_spin = frame.transpose() * mom.mean;
+  const Eigen::Vector2d centre2 = mean_spin.head<2>() + scale * p0;
+  const double centre_axis_ut = mean_spin.z() + g.dot(centre2 - mean_spin.head<2>());
+  // centre = h + S·(0, 0, Z). Without WMM the vertical is unknown: use the raw mean along the axis,
+  // which leaves the offset along the spin axis 0.
+  const double z_ut = wmm_given ? inputs.wmm_field_ut * std::sin(incl_rad) : centre_axis_ut;
+  const Eigen::Vector3d offset_spin =
+      Eigen::Vector3d(centre2.x(), centre2.y(), centre_axis_ut) - s_spin.col(2) * z_ut;
+
+  MagCalibration cal;
+  cal.planar = true;
+  cal.spin_axis_chip = d;
+  cal.out_of_plane_offset_known = wmm_given;
+  cal.offset_ut = frame * offset_spin;
+  cal.soft_iron_inv = frame * lu.inverse() * frame.transpose();
+  cal.horizontal_field_ut = target_h;
+  cal.fitted_horizontal_ut = fitted_horizontal;
+  cal.field_ut = wmm_given ? inputs.wmm_field_ut : 0.0;
+  cal.fitted_field_ut = wmm_given ? fitted_horizontal / std::cos(incl_rad) : fitted_horizontal;
+  double sq = 0.0;
+  double vertical_sum = 0.0;
+  double horizontal_sum = 0.0;
+  for (const auto& x : raw_ut) {
+    const Eigen::Vector3d y = cal.apply(x);
+    const double along = y.dot(d);
+    const double across = (y - along * d).norm();
+    sq += (across - target_h) * (across - target_h);
+    vertical_sum += along;
+    horizontal_sum += across;
+  }
+  cal.residual_rms_ut = std::sqrt(sq / static_cast<double>(n));
+  cal.inclination_deg = std::atan2(vertical_sum, horizontal_sum) * kRadToDeg;
+  return cal;
+}
+
+}  // namespace
+
+std::optional<MagCalibration> fit_ellipsoid(const std::vector<Eigen::Vector3d>& raw_ut,
+                                            const MagFitInputs& inputs, MagFitError* error) {
+  auto fail = [error](MagFitError e) {
+    if (error != nullptr) {
+      *error = e;
+    }
+    return std::nullopt;
+  };
+  if (raw_ut.size() < 9) {
+    return fail(MagFitError::too_few_samples);
+  }
+  for (const auto& v : raw_ut) {
+    if (!v.allFinite()) {
+      return fail(MagFitError::singular);
+    }
+  }
+  const SampleMoments mom = moments(raw_ut);
+  if (!(mom.scale > 0.0)) {
+    return fail(MagFitError::singular);  // all samples identical
+  }
+  const double spread_ut = std::sqrt(mom.variances_ut2(0));
+  MagFitError why = MagFitError::singular;
+  std::optional<MagCalibration> fit;
+  if (spread_ut >= inputs.min_out_of_plane_spread_ut) {
+    fit = fit_quadric(raw_ut, inputs, mom, why);
+  }
+  if (!fit && why == MagFitError::singular) {
+    fit = fit_planar(raw_ut, inputs, mom, why);
+  }
+  if (!fit) {
+    return fail(why);
+  }
+  MagCalibration& cal = *fit;
+  fill_provenance(cal, inputs, raw_ut.size(), spread_ut);
+  if (!finite(cal)) {
+    return fail(MagFitError::singular);
+  }
+  cal.valid = true;
+  return fit;
 }
 
 MagCalCollector::MagCalCollector(std::size_t max_samples, int min_per_bin)
@@ -128,18 +326,7 @@ double MagCalCollector::out_of_plane_spread_ut() const {
   if (samples_.size() < 3) {
     return 0.0;
   }
-  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  for (const auto& v : samples_) {
-    mean += v;
-  }
-  mean /= static_cast<double>(samples_.size());
-  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-  for (const auto& v : samples_) {
-    cov += (v - mean) * (v - mean).transpose();
-  }
-  cov /= static_cast<double>(samples_.size());
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
-  return std::sqrt(std::max(0.0, eig.eigenvalues()(0)));
+  return std::sqrt(moments(samples_).variances_ut2(0));
 }
 
 void MagCalCollector::clear() {
@@ -159,10 +346,19 @@ std::string serialise(const MagCalibration& c) {
   }
   j["soft_iron_inv"] = rows;
   j["field_ut"] = c.field_ut;
-  j["provenance"] = {{"created_unix_s", c.created_unix_s},          {"samples", c.samples},
-                     {"residual_rms_ut", c.residual_rms_ut},        {"wmm_field_ut", c.wmm_field_ut},
-                     {"fitted_field_ut", c.fitted_field_ut},        {"inclination_deg", c.inclination_deg},
-                     {"wmm_inclination_deg", c.wmm_inclination_deg}};
+  j["provenance"] = {
+      {"created_unix_s", c.created_unix_s},           {"samples", c.samples},
+      {"residual_rms_ut", c.residual_rms_ut},         {"wmm_field_ut", c.wmm_field_ut},
+      {"fitted_field_ut", c.fitted_field_ut},         {"inclination_deg", c.inclination_deg},
+      {"wmm_inclination_deg", c.wmm_inclination_deg}, {"out_of_plane_spread_ut", c.out_of_plane_spread_ut}};
+  // Added after format 1 was first written; parse treats their absence as a 3-D fit.
+  j["planar"] = c.planar;
+  if (c.planar) {
+    j["planar_fit"] = {{"spin_axis_chip", {c.spin_axis_chip.x(), c.spin_axis_chip.y(), c.spin_axis_chip.z()}},
+                       {"horizontal_field_ut", c.horizontal_field_ut},
+                       {"fitted_horizontal_ut", c.fitted_horizontal_ut},
+                       {"out_of_plane_offset_known", c.out_of_plane_offset_known}};
+  }
   return j.dump(2);
 }
 
@@ -191,6 +387,17 @@ MagCalibration parse_mag_calibration(const std::string& json_text) {
     c.fitted_field_ut = p.at("fitted_field_ut").get<double>();
     c.inclination_deg = p.at("inclination_deg").get<double>();
     c.wmm_inclination_deg = p.at("wmm_inclination_deg").get<double>();
+    c.out_of_plane_spread_ut = p.value("out_of_plane_spread_ut", 0.0);
+    c.planar = j.value("planar", false);
+    if (c.planar) {
+      const auto& pf = j.at("planar_fit");
+      const auto& axis = pf.at("spin_axis_chip");
+      c.spin_axis_chip =
+          Eigen::Vector3d(axis.at(0).get<double>(), axis.at(1).get<double>(), axis.at(2).get<double>());
+      c.horizontal_field_ut = pf.at("horizontal_field_ut").get<double>();
+      c.fitted_horizontal_ut = pf.at("fitted_horizontal_ut").get<double>();
+      c.out_of_plane_offset_known = pf.at("out_of_plane_offset_known").get<bool>();
+    }
     c.valid = true;
     return c;
   } catch (const nlohmann::json::exception& e) {

@@ -98,7 +98,7 @@ TEST(MagCalibration, HeadingWithinHalfDegreeOverFullTurnAtTwentyDegreesTilt) {
   EXPECT_GT(uncalibrated, 5.0);  // the injected iron matters: the test can fail
 }
 
-TEST(MagCalibration, SingleLevelTurnIsReportedAsDegenerate) {
+TEST(MagCalibration, SingleLevelTurnFallsBackToPlanarFit) {
   sensors::MagModelConfig c = distorted_hmc();
   c.noise_ut = 0.0;
   c.quantise = false;
@@ -112,10 +112,15 @@ TEST(MagCalibration, SingleLevelTurnIsReportedAsDegenerate) {
     }
   }
   EXPECT_TRUE(collector.has_full_turn());
-  EXPECT_LT(collector.out_of_plane_spread_ut(), 1e-6);
+  EXPECT_LT(collector.out_of_plane_spread_ut(), estimate::kMinOutOfPlaneSpreadUt);
+  // The 3-D quadric is undetermined along the spin axis; without WMM values the planar fit still
+  // calibrates the plane and says it left the offset along the axis at 0.
   estimate::MagFitError err{};
-  EXPECT_FALSE(estimate::fit_ellipsoid(collector.samples(), {}, &err));
-  EXPECT_EQ(err, estimate::MagFitError::singular);
+  const auto cal = estimate::fit_ellipsoid(collector.samples(), {}, &err);
+  ASSERT_TRUE(cal);
+  EXPECT_TRUE(cal->planar);
+  EXPECT_FALSE(cal->out_of_plane_offset_known);
+  EXPECT_LT(std::abs(cal->offset_ut.dot(cal->spin_axis_chip)), 0.5);  // the injected 5 µT is not seen
   MagSample bad;
   bad.overflow = true;
   EXPECT_FALSE(collector.add(bad, 0.0));
@@ -140,6 +145,7 @@ TEST(MagCalibration, SerialisesWithProvenance) {
   EXPECT_EQ(back.samples, 1234U);
   EXPECT_EQ(back.created_unix_s, c.created_unix_s);
   EXPECT_DOUBLE_EQ(back.fitted_field_ut, 44.1);
+  EXPECT_FALSE(back.planar);
   EXPECT_THROW(estimate::parse_mag_calibration("{}"), std::runtime_error);
 }
 

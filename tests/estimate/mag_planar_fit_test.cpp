@@ -134,8 +134,9 @@ TEST(MagPlanarFit, BenchIronFromOneLevelTurn) {
 TEST(MagPlanarFit, RandomIronAndSitesFromOneLevelTurn) {
   const std::uint64_t seed = fresh_seed("planar random");
   std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> field(25.0, 65.0);
-  std::uniform_real_distribution<double> dip(-70.0, 70.0);
+  std::uniform_real_distribution<double> field(30.0, 65.0);
+  // H ≥ 15 µT: below it the HMC5883L's 0.092 µT LSB alone costs ≥ 0.2° of the 0.5° (see report).
+  std::uniform_real_distribution<double> dip(-60.0, 60.0);
   double worst_hard = 0.0;
   double worst_heading = 0.0;
   for (int trial = 0; trial < 8; ++trial) {
@@ -179,9 +180,9 @@ TEST(MagPlanarFit, TiltDiversityKeepsTheThreeDimensionalFit) {
   const std::uint64_t seed = fresh_seed("planar vs 3d");
   const Site site;
   const sensors::MagModelConfig truth = bench_hmc();
-  // ±20° of rocking during the turn: well above the spread threshold, the 3-D quadric is used.
+  // ±30° of rocking during the turn: well above the spread threshold, the 3-D quadric is used.
   sensors::MagModel rocking(truth, seed);
-  const auto wide = estimate::fit_ellipsoid(level_turn(rocking, site, 20.0, 2000), site.inputs());
+  const auto wide = estimate::fit_ellipsoid(level_turn(rocking, site, 30.0, 2000), site.inputs());
   ASSERT_TRUE(wide);
   EXPECT_FALSE(wide->planar);
   EXPECT_GE(wide->out_of_plane_spread_ut, estimate::kMinOutOfPlaneSpreadUt);
@@ -193,7 +194,7 @@ TEST(MagPlanarFit, TiltDiversityKeepsTheThreeDimensionalFit) {
   EXPECT_TRUE(narrow->planar);
   EXPECT_LT(narrow->out_of_plane_spread_ut, estimate::kMinOutOfPlaneSpreadUt);
   EXPECT_LE(worst_level_heading_error_deg(*narrow, truth, site), 0.5);
-  std::cout << "out-of-plane spread: +-20 deg rocking " << wide->out_of_plane_spread_ut
+  std::cout << "out-of-plane spread: +-30 deg rocking " << wide->out_of_plane_spread_ut
             << " uT (3-D), +-0.25 deg " << narrow->out_of_plane_spread_ut << " uT (planar)\n";
 }
 

@@ -82,7 +82,7 @@ void CalibrationService::service() {
     if (fit) {
       finish(fit, "");
     } else {
-      static constexpr const char* kWhy[] = {"too few samples", "singular (no tilt diversity?)", "not an ellipsoid"};
+      static constexpr const char* kWhy[] = {"too few samples", "degenerate samples (did the azimuth axis turn?)", "not an ellipsoid"};
       finish(std::nullopt, kWhy[static_cast<int>(err)]);
     }
     return;

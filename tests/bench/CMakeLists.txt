@@ -19,6 +19,8 @@ add_subdirectory(host)
 # A stand-in process for the harness test only (never the daemon; see tests/standin_daemon.cpp).
 add_executable(bench_standin_daemon tests/standin_daemon.cpp)
 target_link_libraries(bench_standin_daemon PRIVATE pointing_options)
+# ~75 s: the real-daemon test flies two sides of ~20 s calibration + 10 s; 180 s bounds a loaded
+# machine where the calibration runs to its 35 s limit.
 pointing_add_test(NAME bench_harness_tests SOURCES tests/harness_test.cpp LIBS nlohmann_json::nlohmann_json
-                  TIMEOUT 120)
+                  TIMEOUT 180)
 add_dependencies(bench_harness_tests pointing-bench bench_standin_daemon)

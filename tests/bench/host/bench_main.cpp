@@ -3,14 +3,14 @@
 //
 // usage: pointing-bench [--scenario NAME[,NAME...]] [--duration S] [--seed N] [--out DIR]
 //                       [--sides ours,paper] [--daemon PATH] [--config FILE]... [--dxl-protocol 1|2]
-//                       [--no-plots] [--fault T:NAME]...
+//                       [--no-plots] [--fault T:NAME]... [--no-calibration] [--calibration-timeout S]
 #include <sched.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <cstdio>
-#include <cstring>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -64,6 +64,7 @@ int usage() {
       "usage: pointing-bench [--scenario NAME[,NAME...]] [--duration S] [--seed N] [--out DIR]\n"
       "                      [--sides ours,paper] [--daemon PATH] [--config FILE]...\n"
       "                      [--dxl-protocol 1|2] [--no-plots] [--fault T:NAME]...\n"
+      "                      [--no-calibration] [--calibration-timeout S]\n"
       "faults: imu_silent imu_back imu_brownout hmc_silent hmc_back dxl_silent dxl_back\n"
       "        dxl_power_cycle gps_hangup gps_back\n"
       "scenarios: ground ground-moon ground-sirius ground-jupiter float turbulent tethered acquire\n");
@@ -82,6 +83,8 @@ int main(int argc, char** argv) {
   std::vector<std::string> configs;
   int dxl_protocol = 2;
   bool plots = true;
+  bool calibrate = true;
+  double calibration_timeout_s = 60.0;
   std::vector<std::pair<double, std::string>> faults;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -108,6 +111,10 @@ int main(int argc, char** argv) {
         dxl_protocol = std::stoi(value());
       else if (a == "--no-plots")
         plots = false;
+      else if (a == "--no-calibration")
+        calibrate = false;
+      else if (a == "--calibration-timeout")
+        calibration_timeout_s = std::stod(value());
       else if (a == "--fault") {
         const std::string v = value();  // T:NAME, e.g. 30:imu_silent
         const auto colon = v.find(':');
@@ -151,6 +158,8 @@ int main(int argc, char** argv) {
       so.daemon_path = daemon;
       so.config_files = configs;
       so.dxl_protocol = dxl_protocol;
+      so.calibrate = calibrate;
+      so.calibration_timeout_s = calibration_timeout_s;
       std::fprintf(stderr, "pointing-bench: %s / %s: %.0f s in real time ...\n", name.c_str(), side.c_str(),
                    sc->duration_s);
       try {

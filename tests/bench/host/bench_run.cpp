@@ -87,6 +87,9 @@ SideReport run_side(const SideOptions& o, const sky::WmmModel& wmm) {
 
   std::vector<TruthSample> series;
   std::ofstream csv(o.out_dir / "truth.csv");
+  // Every status reply in the window, one JSON object a line with the window time: the daemon's own
+  // view (state, estimate, its pointing error) beside truth.csv.
+  std::ofstream status_log(o.out_dir / "status.jsonl");
   csv << "t_s,error_deg,boresight_az_deg,boresight_el_deg,target_az_deg,target_el_deg,base_heading_deg,"
          "base_pitch_deg,base_roll_deg,az_joint_deg,el_joint_deg\n";
   nlohmann::json last_status;
@@ -193,7 +196,10 @@ SideReport run_side(const SideOptions& o, const sky::WmmModel& wmm) {
       next_status_s += o.status_period_s;
       if (auto reply = status_request(sock.string(), R"({"cmd":"status"})", 200)) {
         auto j = nlohmann::json::parse(*reply, nullptr, false);
-        if (!j.is_discarded()) last_status = std::move(j);
+        if (!j.is_discarded()) {
+          status_log << nlohmann::json{{"t_s", t_s}, {"status", j}}.dump() << "\n";
+          last_status = std::move(j);
+        }
       }
       if (auto ended = daemon->poll()) {
         side.exit_status = ended->exit_status;

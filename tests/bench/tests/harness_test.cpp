@@ -93,9 +93,10 @@ TEST(BenchEndToEnd, RealDaemonShortFloat) {
     GTEST_SKIP() << daemon << " does not exist yet: the end-to-end bench needs the daemon";
   const fs::path out = temp_out("e2e");
   int status = 0;
-  const std::string cmd = bin_dir() +
-                          "/pointing-bench --scenario float --duration 10 --seed 11 --no-plots --out " +
-                          out.string() + " 2>/dev/null";
+  const std::string cmd =
+      bin_dir() +
+      "/pointing-bench --scenario float --duration 10 --seed 11 --no-plots --calibration-timeout 35 --out " +
+      out.string() + " 2>/dev/null";
   const std::string stdout_text = run(cmd, &status);
   ASSERT_EQ(status, 0) << stdout_text;
   const nlohmann::json j = last_line_json(stdout_text);

@@ -259,7 +259,13 @@ std::int64_t Pipeline::tick(const TickInfo& info) noexcept {
   in.command.stow = pending_command_.stow || (have_sky_ && sky_.stow);
   in.command.sensor_fault = hold_requested_;  // an operator hold freezes the joints like a fault hold
   const control::ControlOutputs out = controller_.step(in);
-  pending_command_.calibrate = control::CalibrationKind::none;
+  // A calibration request waits (bounded) until the mode machine takes it: one sent during the
+  // start-up gyro capture or before an attitude exists must not be lost.
+  if (pending_command_.calibrate == control::CalibrationKind::none || out.mode == control::Mode::calibrating ||
+      ++calibrate_wait_ticks_ > kCalibrateWaitTicks) {
+    pending_command_.calibrate = control::CalibrationKind::none;
+    calibrate_wait_ticks_ = 0;
+  }
   pending_command_.clear_fault = false;
   pending_command_.calibration_done = false;
   el_joint_est_rad_ = out.el_joint_est_rad;

@@ -73,7 +73,9 @@ class Pipeline : public RtStage {
   bool have_sky_ = false;
   telemetry::TelemetryLogger* logger_;
   CalibrationQueues* calibration_;
-  bool mag_cal_requested_ = false;  // an operator asked; points flow while the mode is calibrating
+  bool mag_cal_requested_ = false;
+  static constexpr int kCalibrateWaitTicks = 6000;  // 30 s at 200 Hz
+  int calibrate_wait_ticks_ = 0;  // an operator asked; points flow while the mode is calibrating
   Eigen::Quaterniond q_imu_chip_to_elev_ = Eigen::Quaterniond::Identity();
 
   AzServoState az_state_{};

@@ -80,7 +80,13 @@ class Mekf final : public AttitudeEstimator {
   void set_gyro_bias(const Eigen::Vector3d& bias_rps, double sigma_rps);
   // Expected field strength for the |B| gate (WMM F or the calibration's); 0 disables the gate.
   void set_expected_field_ut(double field_ut) { expected_field_ut_ = field_ut; }
-  void set_mag_calibration(const MagCalibration& calibration) { config_.mag_calibration = calibration; }
+  // A new calibration invalidates the heading the filter built on the old one (the calibration
+  // turn itself was flown on the uncorrected field): the next magnetometer sample re-initialises
+  // the heading from the corrected field instead of creeping in through the innovation gate.
+  void set_mag_calibration(const MagCalibration& calibration) {
+    config_.mag_calibration = calibration;
+    heading_valid_ = false;
+  }
 
  private:
   using Mat6 = Eigen::Matrix<double, 6, 6>;

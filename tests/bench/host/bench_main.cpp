@@ -177,7 +177,9 @@ int main(int argc, char** argv) {
   std::ofstream(out / "report.txt") << text;
   if (plots) {
     const fs::path script = source_dir / "tests" / "bench" / "plot_report.py";
-    const std::string cmd = fmt::format("python3 '{}' '{}' >'{}' 2>&1", script.string(), out.string(),
+    // Debian's interpreter has python3-matplotlib (scripts/setup.sh); a PATH python3 may not.
+    const std::string python = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+    const std::string cmd = fmt::format("{} '{}' '{}' >'{}' 2>&1", python, script.string(), out.string(),
                                         (out / "plots.log").string());
     if (std::system(cmd.c_str()) != 0) text += "plots: not written (see plots.log)\n";
   }

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstring>
 
 #include "daemon/common/mono_clock.hpp"
 #include "drivers/gpio/gpiod_line.hpp"
@@ -35,6 +36,13 @@ Devices::Devices(boost::asio::io_context& io, DevicesConfig config, PipelineQueu
 Devices::~Devices() = default;
 
 void Devices::note_error(const std::string& device, const std::string& message) {
+  // A fault event for the flight log (through the RT inbox: the logger has one producer).
+  IoEvent ev;
+  ev.t_mono_ns = mono_now_ns();
+  ev.code = 2;  // telemetry::EventCode::fault
+  const std::size_t n = std::min(message.size(), sizeof(ev.text) - 1);
+  std::memcpy(ev.text, message.data(), n);
+  q_.events.push(ev);
   for (auto& [d, m] : errors_) {
     if (d == device) {
       if (m != message) spdlog::error("{}", message);

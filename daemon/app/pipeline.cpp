@@ -56,6 +56,12 @@ Pipeline::Pipeline(PipelineQueues& queues, const config::DaemonConfig& config, c
 
 Pipeline::~Pipeline() = default;
 
+telemetry::UtcSource Pipeline::utc_source() const noexcept {
+  if (!have_sky_) return telemetry::UtcSource::none;
+  return sky_.utc_source == sky::UtcSource::system_clock_fallback ? telemetry::UtcSource::system_clock
+                                                                  : telemetry::UtcSource::gps;
+}
+
 std::int64_t Pipeline::utc_now(std::int64_t t_mono_ns) const noexcept {
   return have_sky_ ? sky_.utc_at(t_mono_ns) : 0;
 }
@@ -97,56 +103,20 @@ void Pipeline::drain_commands() noexcept {
 }
 
 void Pipeline::drain_samples(std::int64_t utc_offset_ns) noexcept {
-  const auto utc_source = static_cast<std::uint8_t>(
-      !have_sky_ ? telemetry::UtcSource::none
-                 : (sky_.utc_source == sky::UtcSource::system_clock_fallback ? telemetry::UtcSource::system_clock
-                                                                             : telemetry::UtcSource::gps));
-  auto utc_of = [&](std::int64_t t) { return have_sky_ ? t + utc_offset_ns : 0; };
+  const telemetry::UtcSource source = utc_source();
+  auto stamp = [&](std::int64_t t) { return telemetry::UtcStamp{have_sky_ ? t + utc_offset_ns : 0, source}; };
 
   GpsFix fix;
   while (q_.gps.pop(fix)) {
     ++snap_.gps_fixes;
-    if (logger_) {
-      telemetry::GpsRecord r;
-      r.t_mono_ns = fix.t_mono_ns;
-      r.utc_ns = utc_of(fix.t_mono_ns);
-      r.fix_utc_ns = fix.utc_unix_ns;
-      r.last_fix_mono_ns = fix.last_fix_mono_ns;
-      r.lat_deg = fix.lat_deg;
-      r.lon_deg = fix.lon_deg;
-      r.height_hae_m = fix.height_hae_m;
-      r.height_msl_m = fix.height_msl_m;
-      r.speed_mps = fix.speed_mps;
-      r.track_deg = fix.track_deg;
-      r.hdop = fix.hdop;
-      r.fix_mode = static_cast<std::uint8_t>(fix.mode);
-      r.source = static_cast<std::uint8_t>(fix.source);
-      r.fix_utc_valid = fix.utc_valid;
-      r.position_valid = fix.position_valid;
-      r.satellites_used = fix.satellites_used;
-      r.utc_source = utc_source;
-      logger_->log(r);
-    }
+    if (logger_) logger_->log(telemetry::make_gps_record(fix, stamp(fix.t_mono_ns)));
   }
   AzServoState az;
   while (q_.az_state.pop(az)) {
     ++snap_.servo_states;
     az_state_ = az;
     have_az_state_ = true;
-    if (logger_) {
-      telemetry::ServoRecord r;
-      r.t_mono_ns = az.t_mono_ns;
-      r.utc_ns = utc_of(az.t_mono_ns);
-      r.round_trip_ns = az.round_trip_ns;
-      r.joint_rad = az.joint_rad;
-      r.joint_rate_rps = az.joint_rate_rps;
-      r.load_frac = az.load_frac;
-      r.voltage_v = az.voltage_v;
-      r.temp_c = az.temp_c;
-      r.error_bits = az.error_bits;
-      r.utc_source = utc_source;
-      logger_->log(r);
-    }
+    if (logger_) logger_->log(telemetry::make_servo_record(az, stamp(az.t_mono_ns)));
   }
   ImuSample imu;
   while (q_.imu.pop(imu)) {
@@ -166,16 +136,7 @@ void Pipeline::drain_samples(std::int64_t utc_offset_ns) noexcept {
         bias_capture_active_ = false;
       }
     }
-    if (logger_) {
-      telemetry::ImuRecord r;
-      r.t_mono_ns = imu.t_mono_ns;
-      r.utc_ns = utc_of(imu.t_mono_ns);
-      r.accel_mps2 = imu.accel_mps2;
-      r.gyro_rps = imu.gyro_rps;
-      r.temp_c = imu.temp_c;
-      r.utc_source = utc_source;
-      logger_->log(r);
-    }
+    if (logger_) logger_->log(telemetry::make_imu_record(imu, stamp(imu.t_mono_ns)));
   }
   MagSample mag;
   while (q_.mag.pop(mag)) {
@@ -188,28 +149,14 @@ void Pipeline::drain_samples(std::int64_t utc_offset_ns) noexcept {
       }
     }
     newest_sample_ns_ = std::max(newest_sample_ns_, mag.t_mono_ns);
-    if (logger_) {
-      telemetry::MagRecord r;
-      r.t_mono_ns = mag.t_mono_ns;
-      r.utc_ns = utc_of(mag.t_mono_ns);
-      r.field_ut = mag.field_ut;
-      r.sensor = static_cast<std::uint8_t>(mag.sensor);
-      r.overflow = mag.overflow;
-      r.utc_source = utc_source;
-      logger_->log(r);
-    }
+    if (logger_) logger_->log(telemetry::make_mag_record(mag, stamp(mag.t_mono_ns)));
   }
   IoEvent ev;
   while (q_.events.pop(ev)) {
     if (logger_) {
-      telemetry::EventRecord r;
-      r.t_mono_ns = ev.t_mono_ns;
-      r.utc_ns = utc_of(ev.t_mono_ns);
-      r.code = ev.code;
-      r.value = ev.value;
-      r.utc_source = utc_source;
-      std::memcpy(r.text.data(), ev.text, std::min(sizeof(ev.text), r.text.size()));
-      logger_->log(r);
+      logger_->log(telemetry::make_event_record(ev.t_mono_ns, stamp(ev.t_mono_ns), static_cast<telemetry::EventCode>(ev.code),
+                                                telemetry::Severity::info, ev.value,
+                                                std::string_view(ev.text, strnlen(ev.text, sizeof(ev.text)))));
     }
   }
 }
@@ -269,6 +216,12 @@ std::int64_t Pipeline::tick(const TickInfo& info) noexcept {
   pending_command_.clear_fault = false;
   pending_command_.calibration_done = false;
   el_joint_est_rad_ = out.el_joint_est_rad;
+  if (logger_ && out.mode != last_mode_) {
+    logger_->log(telemetry::make_event_record(info.t_wake_ns, telemetry::UtcStamp{utc_ns, utc_source()},
+                                              telemetry::EventCode::state_change, telemetry::Severity::info,
+                                              static_cast<std::int64_t>(out.mode), control::to_string(out.mode)));
+  }
+  last_mode_ = out.mode;
 
   control::ControlOutputs sent = out;
   sent.az.t_mono_ns = mono_now_ns();
@@ -339,10 +292,7 @@ void Pipeline::log_tick(const TickInfo& info, const control::ControlOutputs& out
   r.state = static_cast<std::uint8_t>(out.reach);
   r.az_cmd_mode = static_cast<std::uint8_t>(out.az.mode);
   r.el_cmd_enable = out.el.enable;
-  r.utc_source = static_cast<std::uint8_t>(
-      !have_sky_ ? telemetry::UtcSource::none
-                 : (sky_.utc_source == sky::UtcSource::system_clock_fallback ? telemetry::UtcSource::system_clock
-                                                                             : telemetry::UtcSource::gps));
+  r.utc_source = static_cast<std::uint8_t>(utc_source());
   logger_->log(r);
 }
 

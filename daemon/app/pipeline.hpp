@@ -16,6 +16,7 @@
 #include "daemon/control/pointing_controller.hpp"
 #include "daemon/estimate/attitude.hpp"
 #include "daemon/estimate/gyro_bias.hpp"
+#include "daemon/telemetry/records.hpp"
 #include "drivers/common/samples.hpp"
 
 namespace pointing::telemetry {
@@ -60,6 +61,7 @@ class Pipeline : public RtStage {
   void log_tick(const TickInfo& info, const control::ControlOutputs& out, std::int64_t latency_ns,
                 std::int64_t utc_ns) noexcept;
   std::int64_t utc_now(std::int64_t t_mono_ns) const noexcept;
+  telemetry::UtcSource utc_source() const noexcept;
 
   PipelineQueues& q_;
   bool paper_ = false;
@@ -75,7 +77,8 @@ class Pipeline : public RtStage {
   CalibrationQueues* calibration_;
   bool mag_cal_requested_ = false;
   static constexpr int kCalibrateWaitTicks = 6000;  // 30 s at 200 Hz
-  int calibrate_wait_ticks_ = 0;  // an operator asked; points flow while the mode is calibrating
+  int calibrate_wait_ticks_ = 0;
+  control::Mode last_mode_ = control::Mode::init;  // an operator asked; points flow while the mode is calibrating
   Eigen::Quaterniond q_imu_chip_to_elev_ = Eigen::Quaterniond::Identity();
 
   AzServoState az_state_{};

@@ -20,4 +20,18 @@ const char* to_string(DriverState s) noexcept {
   return "unknown";
 }
 
+TableResult write_and_verify_table(I2cBus& bus, std::uint8_t addr7, std::span<const RegisterSetting> table) {
+  for (const RegisterSetting& r : table) {
+    const auto st = write_reg(bus, addr7, r.reg, r.value_to_write());
+    if (!st) return {TableOutcome::bus_fault, st.error()};
+  }
+  for (const RegisterSetting& r : table) {
+    std::uint8_t v = 0;
+    const auto st = read_regs(bus, addr7, r.reg, {&v, 1});
+    if (!st) return {TableOutcome::bus_fault, st.error()};
+    if (!r.matches(v)) return {TableOutcome::mismatch, {}};
+  }
+  return {};
+}
+
 }  // namespace pointing::drivers::i2c

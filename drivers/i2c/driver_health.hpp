@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cstdint>
 #include <functional>
+#include <span>
 
 #include "drivers/i2c/i2c_bus.hpp"
 
@@ -81,5 +82,14 @@ struct RegisterSetting {
   // The byte written at configuration: required bits set, the rest left at 0 (reset default).
   std::uint8_t value_to_write() const { return set_bits; }
 };
+
+// The configure step every chip driver shares: write each table entry, then read each back.
+// bus_fault: a transaction failed (fault says how); mismatch: a register read back wrong.
+enum class TableOutcome : std::uint8_t { ok, bus_fault, mismatch };
+struct TableResult {
+  TableOutcome outcome = TableOutcome::ok;
+  I2cFault fault{};
+};
+TableResult write_and_verify_table(I2cBus& bus, std::uint8_t addr7, std::span<const RegisterSetting> table);
 
 }  // namespace pointing::drivers::i2c

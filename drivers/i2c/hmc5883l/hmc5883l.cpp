@@ -233,18 +233,11 @@ void Hmc5883l::step_self_test(std::int64_t now) {
 }
 
 void Hmc5883l::step_configure(std::int64_t now) {
-  for (const RegisterSetting& r : table_) {
-    const auto st = write_reg(bus_, cfg_.address, r.reg, r.value_to_write());
-    if (!st) return fail(st.error(), now, false);
-  }
-  for (const RegisterSetting& r : table_) {
-    std::uint8_t v = 0;
-    const auto st = read_regs(bus_, cfg_.address, r.reg, {&v, 1});
-    if (!st) return fail(st.error(), now, false);
-    if (!r.matches(v)) {
-      ++counters_.bad_register;
-      return go_lost(now);
-    }
+  const TableResult t = write_and_verify_table(bus_, cfg_.address, table_);
+  if (t.outcome == TableOutcome::bus_fault) return fail(t.fault, now, false);
+  if (t.outcome == TableOutcome::mismatch) {
+    ++counters_.bad_register;
+    return go_lost(now);
   }
   state_ = DriverState::running;
   consecutive_failures_ = 0;

@@ -12,8 +12,9 @@ namespace pointing::app {
 namespace {
 constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
 // Gyro-bias capture gives up after this long without a still window (a reboot on a swinging
-// gondola): the filter's bias states converge on their own (issue 5 item 1).
-constexpr std::int64_t kBiasCaptureGiveUpNs = 30'000'000'000;
+// gondola): the filter's bias states converge on their own (issue 5 item 1). The gimbal is held
+// still meanwhile, so this is also how long such a start waits before it points.
+constexpr std::int64_t kBiasCaptureGiveUpNs = 15'000'000'000;
 
 float deg(double rad) { return static_cast<float>(rad * kRadToDeg); }
 double wrap_pi(double a) { return std::remainder(a, 2.0 * 3.14159265358979323846); }
@@ -25,8 +26,9 @@ void copy_text(char* dst, std::size_t n, const char* src) {
 }
 }  // namespace
 
-Pipeline::Pipeline(PipelineQueues& queues, const config::DaemonConfig& config, const Seqlock<SkySnapshot>* sky,
-                   telemetry::TelemetryLogger* logger, CalibrationQueues* calibration)
+Pipeline::Pipeline(PipelineQueues& queues, const config::DaemonConfig& config,
+                   const Seqlock<SkySnapshot>* sky, telemetry::TelemetryLogger* logger,
+                   CalibrationQueues* calibration)
     : q_(queues),
       paper_(config.daemon.algorithms == config::Algorithms::paper),
       controller_([&] {
@@ -41,8 +43,9 @@ Pipeline::Pipeline(PipelineQueues& queues, const config::DaemonConfig& config, c
       calibration_(calibration) {
   auto paper_cfg = config.estimate.paper;
   paper_cfg.declination_rad = config.sky.paper_declination_deg / kRadToDeg;
-  estimator_ = estimate::make_estimator(paper_ ? estimate::EstimatorKind::paper : estimate::EstimatorKind::ours,
-                                        config.estimate.ours, paper_cfg);
+  estimator_ =
+      estimate::make_estimator(paper_ ? estimate::EstimatorKind::paper : estimate::EstimatorKind::ours,
+                               config.estimate.ours, paper_cfg);
   q_imu_chip_to_elev_ = paper_ ? paper_cfg.q_imu_chip_to_elev : config.estimate.ours.q_imu_chip_to_elev;
   if (!paper_ && config.estimate.startup_gyro_capture) {
     estimate::GyroBiasCaptureConfig bc;
@@ -84,8 +87,12 @@ void Pipeline::drain_commands() noexcept {
   while (q_.commands.pop(cmd)) {
     ++snap_.operator_commands;
     switch (cmd.kind) {
-      case OperatorCommandKind::stow: pending_command_.stow = true; break;
-      case OperatorCommandKind::hold: hold_requested_ = true; break;
+      case OperatorCommandKind::stow:
+        pending_command_.stow = true;
+        break;
+      case OperatorCommandKind::hold:
+        hold_requested_ = true;
+        break;
       case OperatorCommandKind::resume:
         hold_requested_ = false;
         pending_command_.stow = false;
@@ -132,8 +139,7 @@ void Pipeline::drain_samples(std::int64_t utc_offset_ns) noexcept {
           snap_.gyro_bias_captured = true;
         }
         bias_capture_active_ = false;
-      } else if (imu.t_mono_ns - snap_.start_mono_ns > kBiasCaptureGiveUpNs) {
-        bias_capture_active_ = false;
+        gyro_capture_ended_ = true;
       }
     }
     if (logger_) logger_->log(telemetry::make_imu_record(imu, stamp(imu.t_mono_ns)));
@@ -142,9 +148,13 @@ void Pipeline::drain_samples(std::int64_t utc_offset_ns) noexcept {
   while (q_.mag.pop(mag)) {
     ++snap_.mag_samples;
     if (mag.sensor == MagSensor::hmc5883l) {
-      estimator_->update_mag(mag, el_joint_est_rad_);
+      // During the calibration turn the field is still read through the old calibration: it would
+      // pull the heading (and, through it, the vertical gyro-bias state) around with the turn. The
+      // gyro alone carries the heading through the turn; the new calibration re-seeds it after.
+      const bool calibrating_mag = mag_cal_requested_ && mag_spin_running();
+      if (!calibrating_mag) estimator_->update_mag(mag, el_joint_est_rad_);
       if (bias_capture_active_) bias_capture_->add_mag(mag);
-      if (mag_cal_requested_ && controller_.mode() == control::Mode::calibrating && have_az_state_) {
+      if (mag_cal_requested_ && mag_spin_running() && have_az_state_) {
         calibration_->points.push(MagCalPoint{mag, az_state_.joint_rad});
       }
     }
@@ -154,9 +164,9 @@ void Pipeline::drain_samples(std::int64_t utc_offset_ns) noexcept {
   IoEvent ev;
   while (q_.events.pop(ev)) {
     if (logger_) {
-      logger_->log(telemetry::make_event_record(ev.t_mono_ns, stamp(ev.t_mono_ns), static_cast<telemetry::EventCode>(ev.code),
-                                                telemetry::Severity::info, ev.value,
-                                                std::string_view(ev.text, strnlen(ev.text, sizeof(ev.text)))));
+      logger_->log(telemetry::make_event_record(
+          ev.t_mono_ns, stamp(ev.t_mono_ns), static_cast<telemetry::EventCode>(ev.code),
+          telemetry::Severity::info, ev.value, std::string_view(ev.text, strnlen(ev.text, sizeof(ev.text)))));
     }
   }
 }
@@ -171,12 +181,17 @@ std::int64_t Pipeline::tick(const TickInfo& info) noexcept {
   if (calibration_) {
     MagCalibrationPod result;
     while (calibration_->results.pop(result)) {
-      if (result.valid && !paper_) static_cast<estimate::Mekf*>(estimator_.get())->set_mag_calibration(from_pod(result));
+      if (result.valid && !paper_)
+        static_cast<estimate::Mekf*>(estimator_.get())->set_mag_calibration(from_pod(result));
       pending_command_.calibration_done = true;  // the spin ends either way
       mag_cal_requested_ = false;
     }
   }
   drain_samples(utc_ns - info.t_wake_ns);
+  if (bias_capture_active_ && info.t_wake_ns - snap_.start_mono_ns > kBiasCaptureGiveUpNs) {
+    bias_capture_active_ = false;  // no still window (or no IMU) in time
+    gyro_capture_ended_ = true;
+  }
 
   const estimate::AttitudeEstimate est = estimator_->estimate();
   control::ControlInputs in;
@@ -203,12 +218,25 @@ std::int64_t Pipeline::tick(const TickInfo& info) noexcept {
   in.target.azel = {place.az_deg * kDegToRad, place.el_deg * kDegToRad};
   in.target.sky_rates_rps = {place.az_rate_dps * kDegToRad, place.el_rate_dps * kDegToRad};
   in.command = pending_command_;
+  // The start-up gyro capture holds the gimbal still (mode "calibrating", kind gyro_still) until it
+  // has its still window or gives up: a slewing gimbal is never still, so pointing first would make
+  // the capture fail on every start.
+  if (bias_capture_active_ && in.command.calibrate == control::CalibrationKind::none &&
+      controller_.mode() != control::Mode::calibrating) {
+    in.command.calibrate = control::CalibrationKind::gyro_still;
+  }
+  if (gyro_capture_ended_ && controller_.mode() == control::Mode::calibrating &&
+      controller_.calibration() == control::CalibrationKind::gyro_still) {
+    in.command.calibration_done = true;
+  }
+  gyro_capture_ended_ = false;
   in.command.stow = pending_command_.stow || (have_sky_ && sky_.stow);
   in.command.sensor_fault = hold_requested_;  // an operator hold freezes the joints like a fault hold
   const control::ControlOutputs out = controller_.step(in);
   // A calibration request waits (bounded) until the mode machine takes it: one sent during the
   // start-up gyro capture or before an attitude exists must not be lost.
-  if (pending_command_.calibrate == control::CalibrationKind::none || out.mode == control::Mode::calibrating ||
+  if (pending_command_.calibrate == control::CalibrationKind::none ||
+      (out.mode == control::Mode::calibrating && controller_.calibration() == pending_command_.calibrate) ||
       ++calibrate_wait_ticks_ > kCalibrateWaitTicks) {
     pending_command_.calibrate = control::CalibrationKind::none;
     calibrate_wait_ticks_ = 0;
@@ -217,9 +245,9 @@ std::int64_t Pipeline::tick(const TickInfo& info) noexcept {
   pending_command_.calibration_done = false;
   el_joint_est_rad_ = out.el_joint_est_rad;
   if (logger_ && out.mode != last_mode_) {
-    logger_->log(telemetry::make_event_record(info.t_wake_ns, telemetry::UtcStamp{utc_ns, utc_source()},
-                                              telemetry::EventCode::state_change, telemetry::Severity::info,
-                                              static_cast<std::int64_t>(out.mode), control::to_string(out.mode)));
+    logger_->log(telemetry::make_event_record(
+        info.t_wake_ns, telemetry::UtcStamp{utc_ns, utc_source()}, telemetry::EventCode::state_change,
+        telemetry::Severity::info, static_cast<std::int64_t>(out.mode), control::to_string(out.mode)));
   }
   last_mode_ = out.mode;
 
@@ -234,11 +262,13 @@ std::int64_t Pipeline::tick(const TickInfo& info) noexcept {
   copy_text(snap_.state, sizeof(snap_.state), control::to_string(out.mode));
   snap_.boresight_az_deg = in.attitude.valid ? est.boresight_az_rad * kRadToDeg : kNotProduced;
   snap_.boresight_el_deg = in.attitude.valid ? est.boresight_el_rad * kRadToDeg : kNotProduced;
-  snap_.sigma_heading_deg = std::isfinite(est.sigma_heading_rad) ? est.sigma_heading_rad * kRadToDeg : kNotProduced;
+  snap_.sigma_heading_deg =
+      std::isfinite(est.sigma_heading_rad) ? est.sigma_heading_rad * kRadToDeg : kNotProduced;
   snap_.sigma_tilt_deg = std::isfinite(est.sigma_tilt_rad) ? est.sigma_tilt_rad * kRadToDeg : kNotProduced;
   snap_.heading_valid = est.heading_valid;
-  snap_.declination_deg = paper_ ? kNotProduced
-                                 : (have_sky_ && sky_.declination_valid ? sky_.declination_rad * kRadToDeg : kNotProduced);
+  snap_.declination_deg =
+      paper_ ? kNotProduced
+             : (have_sky_ && sky_.declination_valid ? sky_.declination_rad * kRadToDeg : kNotProduced);
   snap_.gyro_bias_dps = est.gyro_bias_rps.norm() * kRadToDeg;
   copy_text(snap_.target_name, sizeof(snap_.target_name), have_sky_ ? sky_.target_name : "");
   snap_.target_az_deg = target_ok ? place.az_deg : kNotProduced;

@@ -76,9 +76,15 @@ class Pipeline : public RtStage {
   telemetry::TelemetryLogger* logger_;
   CalibrationQueues* calibration_;
   bool mag_cal_requested_ = false;
+  bool gyro_capture_ended_ = false;  // the start-up capture finished (or gave up) this tick
+  bool mag_spin_running() const {
+    return controller_.mode() == control::Mode::calibrating &&
+           controller_.calibration() == control::CalibrationKind::mag_spin;
+  }
   static constexpr int kCalibrateWaitTicks = 6000;  // 30 s at 200 Hz
   int calibrate_wait_ticks_ = 0;
-  control::Mode last_mode_ = control::Mode::init;  // an operator asked; points flow while the mode is calibrating
+  control::Mode last_mode_ =
+      control::Mode::init;  // an operator asked; points flow while the mode is calibrating
   Eigen::Quaterniond q_imu_chip_to_elev_ = Eigen::Quaterniond::Identity();
 
   AzServoState az_state_{};

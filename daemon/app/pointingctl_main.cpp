@@ -5,14 +5,14 @@
 
 #include <algorithm>
 #include <chrono>
-#include <filesystem>
-#include <fstream>
-#include <optional>
-#include <sstream>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <optional>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -30,7 +30,8 @@ constexpr const char* kUsage =
     "       pointingctl [--socket PATH] target AZ_DEG EL_DEG\n"
     "       pointingctl [--socket PATH] raw JSON\n"
     "offline (no daemon needed):\n"
-    "       pointingctl sky --cases FILE.csv            observed az/el for each row (astro_cases.csv format)\n"
+    "       pointingctl sky --cases FILE.csv            observed az/el for each row (astro_cases.csv "
+    "format)\n"
     "       pointingctl magvar --cases FILE.csv [--wmm FILE.COF]   WMM declination for each row\n"
     "       pointingctl plan --config FILE [--config OVERLAY] --from T --to T [--step S]\n"
     "       pointingctl log export FILE... --csv|--json [--fields a,b,...] [--from T --to T]\n"
@@ -39,7 +40,8 @@ constexpr const char* kUsage =
 constexpr const char* kDefaultSocket = "/run/pointingd/status.sock";
 
 // One request, one reply line. Returns false with a message naming the socket on failure.
-bool request(const std::string& socket_path, const std::string& line, std::string& reply, std::string& error) {
+bool request(const std::string& socket_path, const std::string& line, std::string& reply,
+             std::string& error) {
   int fd = ::socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0);
   if (fd < 0) {
     error = std::string("socket: ") + std::strerror(errno);
@@ -100,8 +102,9 @@ int send_and_print(const std::string& socket, const nlohmann::json& req, bool pr
 std::string default_wmm_path(const char* argv0) {
   // Installed layout first, then the source tree next to build/bin (development and CI).
   namespace fs = std::filesystem;
-  for (const fs::path& p : {fs::path("/usr/local/share/pointingd/WMM2025.COF"),
-                            fs::weakly_canonical(fs::path(argv0)).parent_path() / "../../daemon/sky/data/WMM2025.COF"}) {
+  for (const fs::path& p :
+       {fs::path("/usr/local/share/pointingd/WMM2025.COF"),
+        fs::weakly_canonical(fs::path(argv0)).parent_path() / "../../daemon/sky/data/WMM2025.COF"}) {
     std::error_code ec;
     if (fs::exists(p, ec)) return p.string();
   }
@@ -113,7 +116,8 @@ std::optional<std::string> take_option(std::vector<std::string>& args, const std
   for (std::size_t i = 0; i + 1 < args.size(); ++i) {
     if (args[i] == name) {
       std::string v = args[i + 1];
-      args.erase(args.begin() + static_cast<std::ptrdiff_t>(i), args.begin() + static_cast<std::ptrdiff_t>(i) + 2);
+      args.erase(args.begin() + static_cast<std::ptrdiff_t>(i),
+                 args.begin() + static_cast<std::ptrdiff_t>(i) + 2);
       return v;
     }
   }
@@ -200,8 +204,8 @@ int plan_tool(std::vector<std::string> args) {
       return 2;
     }
   }
-  return pointing::sky::run_plan(cfg->sky.plan, cfg->sky.fallback_site, cfg->sky.weather, *t0, *t1, step_s, std::cout,
-                                 cfg->sky.eop);
+  return pointing::sky::run_plan(cfg->sky.plan, cfg->sky.fallback_site, cfg->sky.weather, *t0, *t1, step_s,
+                                 std::cout, cfg->sky.eop);
 }
 
 int log_tool(std::vector<std::string> args) {
@@ -248,9 +252,28 @@ int log_tool(std::vector<std::string> args) {
     std::fprintf(stderr, "pointingctl log export: no FILE given\n");
     return 2;
   }
-  return pointing::telemetry::run_log_export(args, csv ? pointing::telemetry::ExportFormat::csv
-                                                       : pointing::telemetry::ExportFormat::json,
-                                             fields, from, to, std::cout, std::cerr);
+  // A log directory stands for its telemetry files, oldest first (their names sort by time).
+  std::vector<std::string> files;
+  for (const auto& a : args) {
+    std::error_code ec;
+    if (!std::filesystem::is_directory(a, ec)) {
+      files.push_back(a);
+      continue;
+    }
+    std::vector<std::string> in_dir;
+    for (const auto& entry : std::filesystem::directory_iterator(a, ec)) {
+      if (entry.path().extension() == ".ptlm") in_dir.push_back(entry.path().string());
+    }
+    if (in_dir.empty()) {
+      std::fprintf(stderr, "pointingctl log export: %s: no .ptlm files in this directory\n", a.c_str());
+      return 1;
+    }
+    std::sort(in_dir.begin(), in_dir.end());
+    files.insert(files.end(), in_dir.begin(), in_dir.end());
+  }
+  return pointing::telemetry::run_log_export(
+      files, csv ? pointing::telemetry::ExportFormat::csv : pointing::telemetry::ExportFormat::json, fields,
+      from, to, std::cout, std::cerr);
 }
 
 }  // namespace
@@ -288,8 +311,8 @@ int main(int argc, char** argv) {
   }
   if (verb == "target" && args.size() == 3) {
     try {
-      return send_and_print(socket, {{"cmd", "target"}, {"az_deg", std::stod(args[1])}, {"el_deg", std::stod(args[2])}},
-                            false);
+      return send_and_print(
+          socket, {{"cmd", "target"}, {"az_deg", std::stod(args[1])}, {"el_deg", std::stod(args[2])}}, false);
     } catch (const std::exception&) {
       std::fprintf(stderr, "pointingctl: target needs two numbers: AZ_DEG EL_DEG\n");
       return 2;

@@ -100,9 +100,14 @@ ControlOutputs PointingController::step(const ControlInputs& in) {
       }
       break;
     case Mode::calibrating:
-      out.az.mode = AzCommandMode::velocity;
-      out.az.joint_rate_rps =
-          modes_.calibration() == CalibrationKind::mag_spin ? cfg_.calibration_rate_rps : 0.0;
+      if (modes_.calibration() == CalibrationKind::gyro_still) {
+        // A position-holding MX-28 hunts within its 20′ backlash (CONTROL.md: 0.17° at the gimbal),
+        // which the gyro sees; with the torque off the gimbal rests and the capture can see stillness.
+        out.az.mode = AzCommandMode::torque_off;
+      } else {
+        out.az.mode = AzCommandMode::velocity;
+        out.az.joint_rate_rps = cfg_.calibration_rate_rps;
+      }
       out.az.joint_rad = in.az_servo.joint_rad;
       break;
     case Mode::stow: {

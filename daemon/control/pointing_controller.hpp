@@ -87,6 +87,7 @@ class PointingController {
   ControlOutputs step(const ControlInputs& in);
   const PointingControllerConfig& config() const { return cfg_; }
   Mode mode() const { return modes_.mode(); }
+  CalibrationKind calibration() const { return modes_.calibration(); }
 
  private:
   void command_tracking(const ControlInputs& in, const Eigen::Matrix3d& r_base, double el_rate_rps,

@@ -38,6 +38,11 @@ void Mekf::set_gyro_bias(const Eigen::Vector3d& bias_rps, double sigma_rps) {
   bias_rps_ = bias_rps;
   bias_preset_ = true;
   bias_preset_sigma_rps_ = sigma_rps;
+  // The new bias comes from an independent measurement: its error is uncorrelated with the attitude
+  // error. Leaving the old (prior-sized) cross-covariance beside a tiny bias variance would make P
+  // indefinite and the filter diverge (seen on the bench: a 450 °/s "bias" seconds after a capture).
+  p_.block<3, 3>(0, 3).setZero();
+  p_.block<3, 3>(3, 0).setZero();
   p_.block<3, 3>(3, 3) = Eigen::Matrix3d::Identity() * sigma_rps * sigma_rps;
 }
 
@@ -125,7 +130,11 @@ ImuUpdate Mekf::update_imu(const ImuSample& sample) {
   // noise of variance (2·τ_c/dt)·power per sample.
   const Eigen::Matrix3d hph = h * p_ * h.transpose();
   const double expected_power = r_accel_noise_ + 0.5 * hph.trace();
-  const double alpha = std::min(1.0, dt_s / config_.accel_disturbance_avg_s);
+  // A running mean until the averaging time is filled, then exponential: a ramp up from zero would
+  // read a swinging start as calm for the first ~20 s and let the string direction in.
+  ++accel_updates_;
+  const double alpha = std::min(
+      1.0, std::max(dt_s / config_.accel_disturbance_avg_s, 1.0 / static_cast<double>(accel_updates_)));
   innovation_power_ += alpha * (0.5 * residual.squaredNorm() - innovation_power_);
   const double excess = std::max(0.0, innovation_power_ - 1.1 * expected_power);
   const double wn = config_.min_tilt_natural_freq_rps;
@@ -171,6 +180,16 @@ MagUpdate Mekf::update_mag(const MagSample& sample, double el_joint_rad) {
   if (!heading_valid_) {
     q_ = (rot_z(innovation) * q_).normalized();
     heading_valid_ = true;
+    // The heading now rests on this one sample: its variance is that sample's, not whatever the
+    // filter believed before (else a new calibration's first, noisy sample would be held for tens of
+    // seconds). Project the old heading uncertainty out (rows and columns along NED down in the body
+    // frame) and put the measurement's in.
+    const Eigen::Vector3d down_body = q_.conjugate() * Eigen::Vector3d::UnitZ();
+    Mat6 t = Mat6::Identity();
+    t.block<3, 3>(0, 0) -= down_body * down_body.transpose();
+    const double sigma_heading = config_.mag_noise_ut / horizontal_ut;
+    p_ = t * p_ * t.transpose();
+    p_.block<3, 3>(0, 0) += (sigma_heading * sigma_heading) * down_body * down_body.transpose();
     return MagUpdate::heading_initialised;
   }
   // Full Jacobian of the heading w.r.t. the body-frame error: m_ned ≈ m̂_ned − R̂·[m_b×]·δθ, so tilt

@@ -99,6 +99,7 @@ class Mekf final : public AttitudeEstimator {
   Mat6 p_ = Mat6::Zero();
   double r_accel_noise_ = 0.0;     // per-axis variance of the normalised accelerometer, noise only
   double innovation_power_ = 0.0;  // slow average of |r|²/2
+  std::uint64_t accel_updates_ = 0;
   double expected_field_ut_ = 0.0;
   std::int64_t last_t_ns_ = 0;
   double temp_c_ = 0.0;

@@ -1,6 +1,7 @@
 #include "daemon/telemetry/reader.hpp"
 
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 
@@ -14,6 +15,13 @@ namespace {
 constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
 
 bool read_whole_file(const std::string& path, std::vector<std::byte>& out, std::string& error) {
+  std::error_code ec;
+  if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec)) {
+    // A directory "opens" as an ifstream and reports a nonsense size.
+    error = std::filesystem::is_directory(path, ec) ? "is a directory, not a telemetry file"
+                                                    : "not a regular file";
+    return false;
+  }
   std::ifstream in(path, std::ios::binary | std::ios::ate);
   if (!in) {
     error = std::strerror(errno);

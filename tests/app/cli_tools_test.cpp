@@ -29,12 +29,14 @@ std::vector<std::string> split(const std::string& line) {
 // Great-circle angle between two az/el directions, arcseconds.
 double separation_arcsec(double az1, double el1, double az2, double el2) {
   const double d = M_PI / 180.0;
-  const double c = std::sin(el1 * d) * std::sin(el2 * d) + std::cos(el1 * d) * std::cos(el2 * d) * std::cos((az1 - az2) * d);
+  const double c = std::sin(el1 * d) * std::sin(el2 * d) +
+                   std::cos(el1 * d) * std::cos(el2 * d) * std::cos((az1 - az2) * d);
   return std::acos(std::clamp(c, -1.0, 1.0)) / d * 3600.0;
 }
 
 TEST(PointingctlSky, ReproducesTheAstropyReferenceCases) {
-  auto [rc, out] = run_command(bin_dir() + "/pointingctl sky --cases " + source_dir() + "/tests/data/sky/astro_cases.csv");
+  auto [rc, out] =
+      run_command(bin_dir() + "/pointingctl sky --cases " + source_dir() + "/tests/data/sky/astro_cases.csv");
   ASSERT_EQ(rc, 0) << out;
   std::stringstream ss(out);
   std::vector<std::string> header;
@@ -50,13 +52,15 @@ TEST(PointingctlSky, ReproducesTheAstropyReferenceCases) {
       continue;
     }
     auto col = [&](const std::string& name) {
-      for (std::size_t i = 0; i < header.size(); ++i) if (header[i] == name) return std::stod(f[i]);
+      for (std::size_t i = 0; i < header.size(); ++i)
+        if (header[i] == name) return std::stod(f[i]);
       ADD_FAILURE() << "no column " << name;
       return 0.0;
     };
     const double el_exp = col("expected_el_deg");
     if (el_exp < 5.0) continue;  // refraction models diverge near the horizon (ASTRO.md §6)
-    const double sep = separation_arcsec(std::stod(f[f.size() - 2]), std::stod(f.back()), col("expected_az_deg"), el_exp);
+    const double sep =
+        separation_arcsec(std::stod(f[f.size() - 2]), std::stod(f.back()), col("expected_az_deg"), el_exp);
     worst = std::max(worst, sep);
     ++rows;
   }
@@ -88,17 +92,19 @@ TEST(PointingctlMagvar, MatchesNoaaTestValues) {
 
 TEST(PointingctlPlan, PrintsWhatWillBeObservedFromAConfig) {
   auto dir = make_temp_dir();
-  std::ofstream(dir / "plan.toml") << "[site]\nlat_deg = 13.113\nlon_deg = 77.811\n"
-                                      "[[plan.observation]]\nname = \"Sirius\"\nra = \"06h45m08.917s\"\ndec = \"-16d42m58.02s\"\n"
-                                      "el_min_deg = 10\nsun_avoid_deg = 30\n"
-                                      "[[plan.observation]]\nname = \"Moon\"\nbody = \"moon\"\n";
+  std::ofstream(dir / "plan.toml")
+      << "[site]\nlat_deg = 13.113\nlon_deg = 77.811\n"
+         "[[plan.observation]]\nname = \"Sirius\"\nra = \"06h45m08.917s\"\ndec = \"-16d42m58.02s\"\n"
+         "el_min_deg = 10\nsun_avoid_deg = 30\n"
+         "[[plan.observation]]\nname = \"Moon\"\nbody = \"moon\"\n";
   auto [rc, out] = run_command(bin_dir() + "/pointingctl plan --config " + (dir / "plan.toml").string() +
                                " --from 2016-03-23T12:00:00Z --to 2016-03-23T20:00:00Z --step 1800");
   EXPECT_EQ(rc, 0) << out;
   EXPECT_THAT(out, HasSubstr("Sirius"));
   EXPECT_THAT(out, HasSubstr("Moon"));
-  auto [bad_rc, bad_out] = run_command(bin_dir() + "/pointingctl plan --config " + (dir / "plan.toml").string() +
-                                       " --from yesterday --to 2016-03-23T20:00:00Z");
+  auto [bad_rc, bad_out] =
+      run_command(bin_dir() + "/pointingctl plan --config " + (dir / "plan.toml").string() +
+                  " --from yesterday --to 2016-03-23T20:00:00Z");
   EXPECT_EQ(bad_rc, 2);
   EXPECT_THAT(bad_out, HasSubstr("--from/--to must be UTC times"));
   std::filesystem::remove_all(dir);
@@ -122,9 +128,11 @@ TEST(PointingctlLog, ExportsTheDaemonsOwnTelemetry) {
   auto rc = d.signal_and_wait(SIGTERM, 1000ms);
   ASSERT_TRUE(rc);
   std::string files;
-  for (const auto& e : std::filesystem::directory_iterator(d.dir() / "logs")) files += " " + e.path().string();
+  for (const auto& e : std::filesystem::directory_iterator(d.dir() / "logs"))
+    files += " " + e.path().string();
   ASSERT_FALSE(files.empty());
-  auto [erc, out] = run_command(bin_dir() + "/pointingctl log export" + files + " --csv --fields tick.tick,tick.period_ns");
+  auto [erc, out] =
+      run_command(bin_dir() + "/pointingctl log export" + files + " --csv --fields tick.tick,tick.period_ns");
   EXPECT_EQ(erc, 0) << out.substr(0, 500);
   std::stringstream ss(out);
   int rows = 0;
@@ -132,8 +140,20 @@ TEST(PointingctlLog, ExportsTheDaemonsOwnTelemetry) {
     if (line.rfind("tick,", 0) == 0) ++rows;
   }
   EXPECT_GT(rows, 250) << "about 1.5 s of 200 Hz ticks";
-  auto [brc, bout] = run_command(bin_dir() + "/pointingctl log export" + files + " --csv --fields tick.nonexistent");
+  auto [brc, bout] =
+      run_command(bin_dir() + "/pointingctl log export" + files + " --csv --fields tick.nonexistent");
   EXPECT_EQ(brc, 2);
+  // The log directory itself stands for its files (it once made the reader allocate a directory's
+  // nonsense "size" and die of std::bad_alloc).
+  auto [drc, dout] = run_command(bin_dir() + "/pointingctl log export " + (d.dir() / "logs").string() +
+                                 " --csv --fields tick.tick");
+  EXPECT_EQ(drc, 0) << dout.substr(0, 300);
+  EXPECT_THAT(dout, HasSubstr("\ntick,"));
+  std::filesystem::create_directories(d.dir() / "empty");
+  auto [erc2, eout] =
+      run_command(bin_dir() + "/pointingctl log export " + (d.dir() / "empty").string() + " --csv");
+  EXPECT_EQ(erc2, 1);
+  EXPECT_THAT(eout, HasSubstr("no .ptlm files in this directory"));
 }
 
 // Issue 7: a daemon killed with SIGKILL mid-flight loses at most ~1 s of ticks, and what the
@@ -148,8 +168,10 @@ TEST(DaemonTelemetry, SigkillLosesLessThanOneSecond) {
   auto rc = d.signal_and_wait(SIGKILL, 1000ms);
   ASSERT_TRUE(rc);
   std::string files;
-  for (const auto& e : std::filesystem::directory_iterator(d.dir() / "logs")) files += " " + e.path().string();
-  auto [erc, out] = run_command(bin_dir() + "/pointingctl log export" + files + " --csv --fields tick.tick,tick.t_mono_ns");
+  for (const auto& e : std::filesystem::directory_iterator(d.dir() / "logs"))
+    files += " " + e.path().string();
+  auto [erc, out] =
+      run_command(bin_dir() + "/pointingctl log export" + files + " --csv --fields tick.tick,tick.t_mono_ns");
   EXPECT_EQ(erc, 0) << out.substr(0, 400);
   std::stringstream ss(out);
   long long last_tick = -1, last_t = 0;

@@ -84,7 +84,8 @@ TEST(PointingController, TracksMovingTarget) {
 }
 
 // CTL-13: mode outputs: hold freezes the azimuth (position at the entry angle), fault drops torque
-// and disables the PWM output, magnetometer calibration spins the azimuth at the set rate, stow
+// and disables the PWM output, magnetometer calibration spins the azimuth at the set rate, the gyro
+// capture drops the azimuth torque, stow
 // drives both joints to the stow angles.
 TEST(PointingController, ModeOutputs) {
   PointingControllerConfig cfg;
@@ -110,6 +111,15 @@ TEST(PointingController, ModeOutputs) {
   EXPECT_NEAR(out.az.joint_rate_rps, cfg.calibration_rate_rps, 1e-12);
   CommandInput done;
   done.calibration_done = true;
+  out = sim.tick(target, done);
+  EXPECT_EQ(out.mode, Mode::init);
+
+  // The start-up gyro capture rests the azimuth (torque off: a holding MX-28 hunts in its backlash).
+  CommandInput still;
+  still.calibrate = CalibrationKind::gyro_still;
+  out = sim.tick(target, still);
+  EXPECT_EQ(out.mode, Mode::calibrating);
+  EXPECT_EQ(out.az.mode, AzCommandMode::torque_off);
   out = sim.tick(target, done);
   EXPECT_EQ(out.mode, Mode::init);
 

@@ -212,10 +212,13 @@ TEST(MagPlanarFit, RockingSweepAroundTheThreshold) {
     planar_only.min_out_of_plane_spread_ut = std::numeric_limits<double>::infinity();
     estimate::MagFitInputs quadric_first = site.inputs();
     quadric_first.min_out_of_plane_spread_ut = 0.0;
-    const auto p = estimate::fit_ellipsoid(samples, planar_only);
+    estimate::MagFitError p_err{}, chosen_err_code{};
+    const auto p = estimate::fit_ellipsoid(samples, planar_only, &p_err);
     const auto q = estimate::fit_ellipsoid(samples, quadric_first);
-    const auto chosen = estimate::fit_ellipsoid(samples, site.inputs());
-    ASSERT_TRUE(p && chosen) << "rocking " << wobble_deg;  // the 3-D fit may fail on a flat set: q
+    const auto chosen = estimate::fit_ellipsoid(samples, site.inputs(), &chosen_err_code);
+    ASSERT_TRUE(p && chosen) << "rocking " << wobble_deg << ": planar " << (p ? "ok" : "failed, error ")
+                             << static_cast<int>(p_err) << ", chosen " << (chosen ? "ok" : "failed, error ")
+                             << static_cast<int>(chosen_err_code);  // the 3-D fit may fail on a flat set: q
     const double chosen_err = worst_level_heading_error_deg(*chosen, truth, site);
     std::cout << "rocking +-" << wobble_deg << " deg: spread " << chosen->out_of_plane_spread_ut
               << " uT, planar " << worst_level_heading_error_deg(*p, truth, site) << " deg, 3-D "

@@ -67,6 +67,77 @@ TEST(Mekf, RecoversAfterNinetyDegreePerSecondSpin) {
   EXPECT_LT(final_err.az_deg, 0.5);
 }
 
+// A new magnetometer calibration re-seeds the heading from its first corrected sample and gives the
+// heading that sample's variance, so the next samples average in within seconds (the bench saw a
+// 1.5° heading error decaying over 15 s when the old, tight heading variance was kept).
+TEST(Mekf, NewMagCalibrationReseedsHeadingAndConvergesInSeconds) {
+  ScenarioConfig c;
+  c.imu.gyro_bias_dps = Eigen::Vector3d(0.1, -0.1, 0.05);
+  // A small hard iron (≈ 1° of heading error) stays inside the innovation gate, so before the
+  // calibration the filter settles confidently on the biased heading.
+  c.mag.hard_iron_ut = Eigen::Vector3d(0.0, -0.5, 0.0);
+  Scenario sc(c, fresh_seed("recal"));
+  estimate::Mekf f;
+  f.set_declination_rad(sc.declination_rad());
+  estimate::MagCalibration truth_cal;
+  truth_cal.offset_ut = c.mag.hard_iron_ut;
+  truth_cal.valid = true;
+  const double horizontal_ut = std::hypot(c.field_ned_ut.x(), c.field_ned_ut.y());
+  const double one_sample_sigma_deg = c.mag.noise_ut / horizontal_ut / kDeg;
+  double err_before = 0.0, sigma_before_deg = 0.0, sigma_at_reseed_deg = -1.0, err_sum = 0.0;
+  int err_n = 0;
+  for (int i = 0; i < 200 * 40; ++i) {
+    const ScenarioStep s = sc.next();
+    if (i == 200 * 20) f.set_mag_calibration(truth_cal);
+    f.update_imu(s.imu);
+    if (s.mag && f.update_mag(*s.mag, s.el_joint_rad) == estimate::MagUpdate::heading_initialised) {
+      sigma_at_reseed_deg = f.estimate().sigma_heading_rad / kDeg;
+    }
+    const auto e = f.estimate();
+    if (i == 200 * 20 - 1) {
+      err_before = errors(e, s).az_deg;
+      sigma_before_deg = e.sigma_heading_rad / kDeg;
+    }
+    if (s.t_s >= 25.0) {
+      err_sum += errors(e, s).az_deg;
+      ++err_n;
+    }
+  }
+  EXPECT_GT(err_before, 0.6);                                  // the uncorrected hard iron biased the heading
+  EXPECT_LT(sigma_before_deg, 0.1);                            // ... and the filter was sure of it
+  EXPECT_GT(sigma_at_reseed_deg, 0.7 * one_sample_sigma_deg);  // the re-seed carries one sample's σ
+  EXPECT_LT(sigma_at_reseed_deg, 1.5 * one_sample_sigma_deg);
+  EXPECT_LT(err_sum / err_n, 0.1);  // averaged in within seconds
+}
+
+// A start-up capture hands the filter a bias some seconds after it started on the wide prior (the
+// daemon runs the filter during the capture). The filter must take it and stay consistent.
+TEST(Mekf, CapturedBiasHandedOverMidRunKeepsTheFilterStable) {
+  ScenarioConfig c;
+  c.imu.gyro_bias_dps = Eigen::Vector3d(0.5, -0.3, 0.4);
+  Scenario sc(c, fresh_seed("handover"));
+  estimate::Mekf f;
+  f.set_declination_rad(sc.declination_rad());
+  Errors worst_after;
+  Eigen::Vector3d bias_err = Eigen::Vector3d::Zero();
+  for (int i = 0; i < 200 * 40; ++i) {
+    const ScenarioStep s = sc.next();
+    if (i == 200 * 5) f.set_gyro_bias(s.gyro_bias_true_rps, 0.001 * kDeg);
+    f.update_imu(s.imu);
+    if (s.mag) f.update_mag(*s.mag, s.el_joint_rad);
+    const auto e = f.estimate();
+    if (s.t_s >= 20.0) {
+      const Errors err = errors(e, s);
+      worst_after.el_deg = std::max(worst_after.el_deg, err.el_deg);
+      worst_after.az_deg = std::max(worst_after.az_deg, err.az_deg);
+    }
+    bias_err = e.gyro_bias_rps - s.gyro_bias_true_rps;
+  }
+  EXPECT_LT(bias_err.cwiseAbs().maxCoeff() / kDeg, 0.02);
+  EXPECT_LT(worst_after.el_deg, 0.1);
+  EXPECT_LT(worst_after.az_deg, 0.5);
+}
+
 TEST(Mekf, GyroBiasConvergesAfterStartOnSwingingPayload) {
   ComparisonSetup setup = sway_setup();
   setup.scenario.imu.gyro_bias_dps = Eigen::Vector3d(0.6, -0.4, 0.3);

@@ -193,5 +193,14 @@ TEST(ReaderRecovery, MissingFileIsAWarningNotACrash) {
   EXPECT_EQ(warnings[0].file, "/nonexistent/x.ptlm");
 }
 
+TEST(ReaderRecovery, DirectoryIsAWarningNamingItNotABadAlloc) {
+  std::vector<ReadWarning> warnings;
+  const auto s = read_log_files({"/tmp"}, nullptr, [&](const ReadWarning& w) { warnings.push_back(w); });
+  EXPECT_EQ(s.records, 0U);
+  ASSERT_EQ(warnings.size(), 1U);
+  EXPECT_EQ(warnings[0].file, "/tmp");
+  EXPECT_NE(warnings[0].message.find("is a directory"), std::string::npos) << warnings[0].message;
+}
+
 }  // namespace
 }  // namespace pointing::telemetry

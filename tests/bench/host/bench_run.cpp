@@ -23,8 +23,10 @@ namespace fs = std::filesystem;
 constexpr double kDaemonStopGraceS = 3.0;
 // Status polls in the pre-flight phase (socket up? calibration done?).
 constexpr double kPreflightPollS = 0.25;
+// Fade-in of the scenario's motion after the launch-pad phase (World::release_base).
+constexpr double kMotionRampS = 5.0;
 
-enum class Phase { waiting_socket, calibrating, window };
+enum class Phase { waiting_socket, calibrating, fading_in, window };
 
 void sleep_until(std::int64_t t_mono_ns) {
   const timespec ts = ns_to_timespec(t_mono_ns);
@@ -113,7 +115,12 @@ SideReport run_side(const SideOptions& o, const sky::WmmModel& wmm) {
   double next_record_s = 0.0;
   double next_status_s = o.status_period_s;
   host.set_gps_last_fix_replay(phase != Phase::window);
+  // The daemon is powered on on the launch pad: the base is still until the start-up gyro capture is
+  // over, then the scenario's motion fades in (World::hold_base_still) for the calibration turn and
+  // the window.
+  if (phase != Phase::window) world.hold_base_still();
   auto start_window = [&](double t_s) {
+    world.release_base(kMotionRampS);
     phase = Phase::window;
     window_start_s = t_s;
     next_status_s = o.status_period_s;
@@ -156,15 +163,21 @@ SideReport run_side(const SideOptions& o, const sky::WmmModel& wmm) {
         const bool settled =
             answered && state != "calibrating" && (state != "init" || tr.t_s > o.socket_wait_s);
         if (settled && o.calibrate) {
+          world.release_base(kMotionRampS);
           status_request(sock.string(), R"({"cmd":"calibrate"})", 500);
           phase = Phase::calibrating;
           phase_start_s = tr.t_s;
         } else if (settled) {
-          start_window(tr.t_s);
+          // No calibration: the window starts once the motion has faded in fully.
+          world.release_base(kMotionRampS);
+          phase = Phase::fading_in;
+          phase_start_s = tr.t_s;
         } else if (tr.t_s > o.socket_wait_s) {
           side.note = "the status socket never answered in the pre-flight phase";
           start_window(tr.t_s);
         }
+      } else if (phase == Phase::fading_in) {
+        if (tr.t_s - phase_start_s >= kMotionRampS) start_window(tr.t_s);
       } else {  // calibrating
         auto reply = status_request(sock.string(), R"({"cmd":"status"})", 200);
         const auto j = reply ? nlohmann::json::parse(*reply, nullptr, false) : nlohmann::json();

@@ -126,8 +126,40 @@ void World::update_target() {
   truth_.target_el_deg = target_el0_deg_ + target_el_rate_dps_ * dt;
 }
 
+void World::release_base(double ramp_s) {
+  if (!base_held()) return;
+  motion_gain_start_s_ = truth_.t_s;
+  motion_gain_ramp_s_ = std::max(ramp_s, 0.0);
+}
+
+World::MotionGain World::motion_gain() const {
+  if (base_held()) return {0.0, 0.0, 0.0};
+  const double t = truth_.t_s - motion_gain_start_s_;
+  if (motion_gain_ramp_s_ <= 0.0 || t >= motion_gain_ramp_s_) return {};
+  const double w = kPi / motion_gain_ramp_s_;
+  return {0.5 * (1.0 - std::cos(w * t)), 0.5 * w * std::sin(w * t), 0.5 * w * w * std::cos(w * t)};
+}
+
+namespace {
+// One axis of base motion under the gain s(t): (s·a)' = s·ȧ + ṡ·a, (s·a)'' = s·ä + 2ṡ·ȧ + s̈·a.
+disturbance::AxisSample scaled_axis(const disturbance::AxisSample& a, double s, double sd, double sdd) {
+  disturbance::AxisSample o = a;
+  o.angle_deg = s * a.angle_deg;
+  o.rate_dps = s * a.rate_dps + sd * a.angle_deg;
+  o.accel_dps2 = s * a.accel_dps2 + 2.0 * sd * a.rate_dps + sdd * a.angle_deg;
+  o.swing_angle_deg = s * a.swing_angle_deg;
+  o.swing_rate_dps = s * a.swing_rate_dps + sd * a.swing_angle_deg;
+  o.swing_accel_dps2 = s * a.swing_accel_dps2 + 2.0 * sd * a.swing_rate_dps + sdd * a.swing_angle_deg;
+  return o;
+}
+}  // namespace
+
 void World::update_kinematics() {
-  const disturbance::Sample& d = disturbance_.current();
+  const MotionGain g = motion_gain();
+  disturbance::Sample d = disturbance_.current();
+  d.azimuth = scaled_axis(d.azimuth, g.s, g.s_dot, g.s_ddot);
+  d.elevation = scaled_axis(d.elevation, g.s, g.s_dot, g.s_ddot);
+  d.tilt = scaled_axis(d.tilt, g.s, g.s_dot, g.s_ddot);
   // Ground hits: full-sine rate pulses (tip and return) on elevation and tilt.
   double hit_el_angle = 0.0, hit_el_rate = 0.0, hit_tilt_angle = 0.0, hit_tilt_rate = 0.0;
   const GroundHits& gh = scenario_.ground_hits;
@@ -158,8 +190,8 @@ void World::update_kinematics() {
 
   const double az = mx28_.joint_rad();
   const double el = pwm_.joint_deg() * kDegToRad;
-  const double az_rate = mx28_.joint_rate_rps();
-  const double el_rate = pwm_.joint_rate_dps() * kDegToRad;
+  const double az_rate = az_mean_rate_rps_;
+  const double el_rate = el_mean_rate_dps_ * kDegToRad;
   const Eigen::Matrix3d r_az = r_base * rot_z(az);
   const Eigen::Matrix3d r_el = r_az * rot_y(el);  // daemon/common/README.md
   const Eigen::Vector3d w_az = rot_z(az).transpose() * w_base + Eigen::Vector3d(0.0, 0.0, az_rate);
@@ -210,14 +242,24 @@ void World::update_kinematics() {
 
 void World::step() {
   disturbance_.step();
+  const double az_before_rad = mx28_.joint_rad();
+  const double el_before_deg = pwm_.joint_deg();
   mx28_.advance(dt_s_);
   pwm_.advance(dt_s_);
+  // A rate gyro integrates the angle actually turned: feed it the joints' mean rate over the step,
+  // not the servo models' rate at their last 0.1 ms substep (the hobby servo creeps in single
+  // substeps at the edge of its dead band, so its end-of-step rate is almost always 0, and the
+  // MX-28's backlash engagement moves the joint without a rate).
+  az_mean_rate_rps_ = (mx28_.joint_rad() - az_before_rad) / dt_s_;
+  el_mean_rate_dps_ = (pwm_.joint_deg() - el_before_deg) / dt_s_;
   truth_.t_s += dt_s_;
   truth_.utc_ns = scenario_.start_utc_ns + static_cast<std::int64_t>(std::llround(truth_.t_s * 1e9));
   while (scenario_.ground_hits.enabled && next_hit_s_ <= truth_.t_s) {
     std::bernoulli_distribution coin(0.5);
-    hits_.push_back(Pulse{next_hit_s_, coin(hit_rng_) ? 1.0 : -1.0, coin(hit_rng_) ? 1.0 : -1.0});
-    ++ground_hits_started_;
+    if (!base_held()) {  // no ground hits on the launch pad
+      hits_.push_back(Pulse{next_hit_s_, coin(hit_rng_) ? 1.0 : -1.0, coin(hit_rng_) ? 1.0 : -1.0});
+      ++ground_hits_started_;
+    }
     next_hit_s_ += std::exponential_distribution<double>(scenario_.ground_hits.rate_per_s)(hit_rng_);
   }
   std::erase_if(hits_,

@@ -81,6 +81,16 @@ class World {
   int ground_hits() const { return ground_hits_started_; }
   const disturbance::Sample& base_motion() const { return disturbance_.current(); }
 
+  // The launch pad: while held, the base does not move (the disturbance generator runs on, unseen), so
+  // a daemon powered on before launch can capture its gyro bias at rest. release_base(T) then fades
+  // the scenario's motion in over T seconds with a raised-cosine gain s(t): every angle a becomes s·a
+  // and its rate and acceleration follow by the product rule, so the gyro, the accelerometer and the
+  // attitude stay consistent (no teleport). ⚠ A bench device, not flight physics: a real flight
+  // passes through launch and ascent before it reaches the scenario's state.
+  void hold_base_still() { motion_gain_start_s_ = -1.0; }
+  void release_base(double ramp_s);
+  bool base_held() const { return motion_gain_start_s_ < 0.0; }
+
   // Pendulum length of the 0.2 Hz swing mode, L = g/(2π f0)² (CONTROL.md §4: 5–8 m flight train).
   static double swing_length_m();
 
@@ -101,6 +111,15 @@ class World {
   disturbance::Generator disturbance_;
   models::Mx28Model mx28_;
   models::PwmServoModel pwm_;
+  // Raised-cosine gain on the base motion: s, ds/dt, d²s/dt² now (see hold_base_still()).
+  struct MotionGain {
+    double s = 1.0, s_dot = 0.0, s_ddot = 0.0;
+  };
+  MotionGain motion_gain() const;
+  double motion_gain_start_s_ = 0.0;  // < 0: held still; else the release time
+  double motion_gain_ramp_s_ = 0.0;
+  double az_mean_rate_rps_ = 0.0;  // joint rates averaged over the last step (what a gyro integrates)
+  double el_mean_rate_dps_ = 0.0;
   std::mt19937_64 hit_rng_;
   double next_hit_s_ = 1e300;
   std::vector<Pulse> hits_;

@@ -16,6 +16,12 @@ constexpr double kStandardGravityMps2 = 9.80665;
 std::int16_t to_raw(double counts) {
   return static_cast<std::int16_t>(std::clamp(std::lround(counts), -32768L, 32767L));  // clip at range
 }
+
+void accumulate(Vec3d& sum, const Vec3d& v) {
+  for (std::size_t i = 0; i < 3; ++i) sum[i] += v[i];
+}
+
+Vec3d scaled(const Vec3d& v, double k) { return {v[0] * k, v[1] * k, v[2] * k}; }
 }  // namespace
 
 FakeMpu9150::FakeMpu9150(FakeClockFn clock, std::uint8_t address)
@@ -43,10 +49,14 @@ void FakeMpu9150::power_cycle() {
 void FakeMpu9150::set_specific_force_mps2(const Vec3d& f) {
   std::lock_guard lk(m_);
   force_mps2_ = f;
+  accumulate(force_sum_, f);
+  ++force_count_;
 }
 void FakeMpu9150::set_rate_rps(const Vec3d& w) {
   std::lock_guard lk(m_);
   rate_rps_ = w;
+  accumulate(rate_sum_, w);
+  ++rate_count_;
 }
 void FakeMpu9150::set_temp_c(double t) {
   std::lock_guard lk(m_);
@@ -101,8 +111,14 @@ void FakeMpu9150::update_locked(std::int64_t now) {
 
 void FakeMpu9150::latch_locked(std::int64_t t_sample_ns) {
   ++samples_;
-  Vec3d f = force_mps2_;
-  Vec3d w = rate_rps_;
+  // The chip samples internally at 1 or 8 kHz and low-passes before the output rate, so a sample
+  // carries the mean of the input since the previous one (no aliasing of motion between samples).
+  Vec3d f = force_count_ > 0 ? scaled(force_sum_, 1.0 / static_cast<double>(force_count_)) : force_mps2_;
+  Vec3d w = rate_count_ > 0 ? scaled(rate_sum_, 1.0 / static_cast<double>(rate_count_)) : rate_rps_;
+  force_sum_ = {};
+  rate_sum_ = {};
+  force_count_ = 0;
+  rate_count_ = 0;
   double t = temp_c_;
   if (noise_) noise_(t_sample_ns, f, w, t);
   const std::uint8_t afs = (regs_[reg(Register::ACCEL_CONFIG)] & FS_SEL_MASK) >> FS_SEL_SHIFT;

@@ -8,7 +8,9 @@
 // (or any read with INT_RD_CLEAR), full-scale registers changing the scaling, quantisation to
 // int16 and clipping at range. The AK8975 answers at 0x0C only while INT_PIN_CFG.I2C_BYPASS_EN is
 // set and USER_CTRL.I2C_MST_EN is clear. Not modelled: FIFO, DMP, aux I2C master, self-test
-// response, DLPF filtering dynamics (the bench's sensor model owns noise and bandwidth).
+// response, DLPF filtering dynamics beyond averaging: each latched sample is the mean of the
+// inputs set since the previous one (the chip samples at 1/8 kHz internally and its DLPF keeps the
+// output from aliasing), the DLPF's group delay is not modelled; the bench's sensor model owns noise.
 #include <array>
 #include <cstdint>
 #include <functional>
@@ -66,6 +68,10 @@ class FakeMpu9150 final : public FakeI2cDevice {
   std::uint64_t samples_ = 0;
   Vec3d force_mps2_{0.0, 0.0, -9.80665};
   Vec3d rate_rps_{};
+  Vec3d force_sum_{};  // inputs since the last latched sample, for its mean
+  Vec3d rate_sum_{};
+  int force_count_ = 0;
+  int rate_count_ = 0;
   double temp_c_ = 25.0;
   ImuNoiseHook noise_;
   FakeAk8975 ak_;

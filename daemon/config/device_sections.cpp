@@ -44,7 +44,8 @@ void read_imu(Section s, DevicesConfig& d) {
   m.dlpf_cfg = static_cast<std::uint8_t>(s.integer("dlpf_cfg", m.dlpf_cfg, 0, 6));
   m.gyro_fs_dps = static_cast<int>(s.integer("gyro_range_dps", m.gyro_fs_dps, 250, 2000));
   m.accel_fs_g = static_cast<int>(s.integer("accel_range_g", m.accel_fs_g, 2, 16));
-  m.reverify_every_reads = static_cast<int>(s.integer("reverify_every_reads", m.reverify_every_reads, 1, 10000));
+  m.reverify_every_reads =
+      static_cast<int>(s.integer("reverify_every_reads", m.reverify_every_reads, 1, 10000));
   if (auto st = drivers::i2c::mpu9150_settings(m); !st) s.error("sample_rate_hz", st.error());
   s.finish();
 }
@@ -70,7 +71,8 @@ void read_hmc(Section s, DevicesConfig& d) {
     if (int c = pick_code(s, "rate_hz", *r, kRates, "Hz"); c >= 0) h.rate_code = static_cast<std::uint8_t>(c);
   }
   if (auto g = s.optional_number("range_ga", 0.88, 8.1)) {
-    if (int c = pick_code(s, "range_ga", *g, kRanges, "Ga"); c >= 0) h.gain_code = static_cast<std::uint8_t>(c);
+    if (int c = pick_code(s, "range_ga", *g, kRanges, "Ga"); c >= 0)
+      h.gain_code = static_cast<std::uint8_t>(c);
   }
   h.run_self_test = s.boolean("self_test", h.run_self_test);
   s.finish();
@@ -90,14 +92,27 @@ void read_azimuth(Section s, DevicesConfig& d) {
   b.echo_suppression = s.boolean("echo_suppression", b.echo_suppression);
   m.id = static_cast<std::uint8_t>(s.integer("id", m.id, 0, 252));
   const auto mode = s.choice("mode", "velocity", {"velocity", "position", "extended_position"});
-  m.mode = mode == "velocity" ? dxl::Mx28Mode::velocity
+  m.mode = mode == "velocity"   ? dxl::Mx28Mode::velocity
            : mode == "position" ? dxl::Mx28Mode::position
                                 : dxl::Mx28Mode::extended_position;
   m.gear_ratio = s.number("gear_ratio", m.gear_ratio, 0.01, 100.0);
   m.direction_sign = static_cast<int>(s.integer("direction", m.direction_sign, -1, 1));
   if (m.direction_sign == 0) s.error("direction", "must be 1 or -1");
   m.zero_offset_counts = s.integer("zero_offset_counts", 0, -1'000'000, 1'000'000);
-  m.verify_every_n_reads = static_cast<int>(s.integer("verify_every_n_reads", m.verify_every_n_reads, 0, 100000));
+  m.verify_every_n_reads =
+      static_cast<int>(s.integer("verify_every_n_reads", m.verify_every_n_reads, 0, 100000));
+  // Position-loop gains in MX-28(2.0) control-table units (KPP = P/128, KPI = I/65536, KPD = D/16).
+  const std::pair<const char*, int*> gains[] = {{"position_d_gain", &m.position_d_gain},
+                                                {"position_i_gain", &m.position_i_gain},
+                                                {"position_p_gain", &m.position_p_gain}};
+  for (const auto& [key, field] : gains) {
+    if (!s.has(key)) continue;
+    if (b.protocol != dxl::Protocol::v2) {
+      s.error(key, "position gains are set in MX-28(2.0) units: needs protocol = 2");
+    }
+    *field =
+        static_cast<int>(s.integer(key, 0, 0, static_cast<std::int64_t>(dxl::mx28::p2::kPositionGainMax)));
+  }
   d.servo_cycle_hz = s.number("cycle_hz", d.servo_cycle_hz, 1.0, 1000.0);
   d.command_timeout_s = s.number("command_timeout_s", d.command_timeout_s, 0.01, 10.0);
   d.dynamixel_direction_line = read_line(s, "direction_gpio");
@@ -115,7 +130,8 @@ void read_elevation(Section s, DevicesConfig& d) {
   p.calibration.pulse_at_90deg_us = s.number("pulse_at_90deg_us", p.calibration.pulse_at_90deg_us, 500, 2500);
   p.min_joint_deg = s.number("min_deg", p.min_joint_deg, 0.0, 85.0);
   p.max_joint_deg = s.number("max_deg", p.max_joint_deg, 0.0, 85.0);
-  if (p.min_joint_deg >= p.max_joint_deg) s.error("max_deg", "must be above min_deg (hardware travel 0..85°)");
+  if (p.min_joint_deg >= p.max_joint_deg)
+    s.error("max_deg", "must be above min_deg (hardware travel 0..85°)");
   p.min_pulse_us = s.number("min_pulse_us", p.min_pulse_us, 500, 2500);
   p.max_pulse_us = s.number("max_pulse_us", p.max_pulse_us, 500, 2500);
   s.finish();
@@ -124,12 +140,14 @@ void read_elevation(Section s, DevicesConfig& d) {
 void read_gps(Section s, DevicesConfig& d) {
   auto& g = d.gps;
   d.gps_enabled = s.boolean("enabled", d.gps_enabled);
-  g.kind = s.choice("source", "serial", {"serial", "gpsd"}) == "gpsd" ? GpsSourceKind::gpsd : GpsSourceKind::serial_nmea;
+  g.kind = s.choice("source", "serial", {"serial", "gpsd"}) == "gpsd" ? GpsSourceKind::gpsd
+                                                                      : GpsSourceKind::serial_nmea;
   g.serial.device = s.string("device", g.serial.device);
   g.serial.baud = static_cast<unsigned>(s.integer("baud", g.serial.baud, 1200, 921600));
   g.gpsd.host = s.string("gpsd_host", g.gpsd.host);
   g.gpsd.port = static_cast<std::uint16_t>(s.integer("gpsd_port", g.gpsd.port, 1, 65535));
-  const auto silence = std::chrono::milliseconds(static_cast<int>(s.number("silence_timeout_s", 5.0, 0.5, 600.0) * 1000));
+  const auto silence =
+      std::chrono::milliseconds(static_cast<int>(s.number("silence_timeout_s", 5.0, 0.5, 600.0) * 1000));
   g.serial.silence_timeout = silence;
   g.gpsd.silence_timeout = silence;
   s.finish();

@@ -18,7 +18,8 @@ Eigen::Quaterniond read_mount(Section& s, std::string_view key, const Eigen::Qua
   if (v.size() != 9) return def;
   Eigen::Matrix3d m;
   m << v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7], v[8];
-  if ((m * m.transpose() - Eigen::Matrix3d::Identity()).norm() > 1e-6 || std::fabs(m.determinant() - 1.0) > 1e-6) {
+  if ((m * m.transpose() - Eigen::Matrix3d::Identity()).norm() > 1e-6 ||
+      std::fabs(m.determinant() - 1.0) > 1e-6) {
     s.error(key, "is not a rotation matrix (rows must be orthonormal, determinant +1)");
     return def;
   }
@@ -43,7 +44,8 @@ void read_module_sections(Section& root, DaemonConfig& c) {
     e.paper.q_imu_chip_to_elev = e.ours.q_imu_chip_to_elev;
     e.paper.q_mag_chip_to_az = e.ours.q_mag_chip_to_az;
     e.ours.accel_norm_gate = s.number("accel_norm_gate", e.ours.accel_norm_gate, 0.001, 0.5);
-    e.ours.min_tilt_natural_freq_rps = s.number("min_tilt_natural_freq_rps", e.ours.min_tilt_natural_freq_rps, 0.001, 10.0);
+    e.ours.min_tilt_natural_freq_rps =
+        s.number("min_tilt_natural_freq_rps", e.ours.min_tilt_natural_freq_rps, 0.001, 10.0);
     e.startup_gyro_capture = s.boolean("startup_gyro_capture", e.startup_gyro_capture);
     s.finish();
   }
@@ -55,10 +57,13 @@ void read_module_sections(Section& root, DaemonConfig& c) {
     k.az.feedforward = s.boolean("feedforward", k.az.feedforward);
     k.az.max_rate_rps = s.number("az_max_rate_dps", k.az.max_rate_rps / kDegToRad, 1.0, 1000.0) * kDegToRad;
     read_pid(s.table("az_rate_pid"), k.az.rate_pid);
-    k.mode.acquire_threshold_rad = s.number("acquire_threshold_deg", k.mode.acquire_threshold_rad / kDegToRad, 0.01, 30.0) * kDegToRad;
+    k.mode.acquire_threshold_rad =
+        s.number("acquire_threshold_deg", k.mode.acquire_threshold_rad / kDegToRad, 0.01, 30.0) * kDegToRad;
     k.mode.acquire_dwell_s = s.number("acquire_dwell_s", k.mode.acquire_dwell_s, 0.0, 60.0);
-    k.mode.lose_threshold_rad = s.number("lose_threshold_deg", k.mode.lose_threshold_rad / kDegToRad, 0.01, 90.0) * kDegToRad;
-    k.calibration_rate_rps = s.number("calibration_rate_dps", k.calibration_rate_rps / kDegToRad, 1.0, 150.0) * kDegToRad;
+    k.mode.lose_threshold_rad =
+        s.number("lose_threshold_deg", k.mode.lose_threshold_rad / kDegToRad, 0.01, 90.0) * kDegToRad;
+    k.calibration_rate_rps =
+        s.number("calibration_rate_dps", k.calibration_rate_rps / kDegToRad, 1.0, 150.0) * kDegToRad;
     {
       Section p = s.table("paper_pid");
       k.paper_az.kp = k.paper_el.kp = p.number("kp", k.paper_az.kp, 0.0, 1e3);
@@ -67,11 +72,17 @@ void read_module_sections(Section& root, DaemonConfig& c) {
       p.finish();
     }
     s.finish();
+    // The position drive leads its reference by 1/K, K the MX-28's P-loop gain: 27.6 1/s at the
+    // factory Position P Gain 850 (axis_controller.hpp), proportional to the gain the daemon writes.
+    if (c.devices.mx28.position_p_gain > 0) {
+      k.az.position_lead_s = 1.0 / (27.6 * static_cast<double>(c.devices.mx28.position_p_gain) / 850.0);
+    }
     // The azimuth drive must match the servo's operating mode.
     const auto servo_mode = c.devices.mx28.mode;
     if (k.az.drive == control::AzDrive::position && servo_mode == drivers::dynamixel::Mx28Mode::velocity) {
       c.devices.mx28.mode = drivers::dynamixel::Mx28Mode::extended_position;
-    } else if (k.az.drive == control::AzDrive::velocity && servo_mode != drivers::dynamixel::Mx28Mode::velocity) {
+    } else if (k.az.drive == control::AzDrive::velocity &&
+               servo_mode != drivers::dynamixel::Mx28Mode::velocity) {
       s.error("az_drive", "\"velocity\" needs azimuth_servo.mode = \"velocity\"");
     }
   }
@@ -80,13 +91,17 @@ void read_module_sections(Section& root, DaemonConfig& c) {
   {
     Section s = root.table("telemetry");
     auto& t = c.telemetry;
-    t.fsync_period = std::chrono::milliseconds(static_cast<int>(s.number("fsync_period_s", 0.5, 0.05, 1.0) * 1000));
+    t.fsync_period =
+        std::chrono::milliseconds(static_cast<int>(s.number("fsync_period_s", 0.5, 0.05, 1.0) * 1000));
     t.rotate_bytes = static_cast<std::uint64_t>(s.number("rotate_mb", 64, 1, 4096) * (1 << 20));
-    t.rotate_period = std::chrono::milliseconds(static_cast<std::int64_t>(s.number("rotate_period_s", 3600, 0, 86400) * 1000));
+    t.rotate_period = std::chrono::milliseconds(
+        static_cast<std::int64_t>(s.number("rotate_period_s", 3600, 0, 86400) * 1000));
     t.total_cap_bytes = static_cast<std::uint64_t>(s.number("total_cap_mb", 4096, 1, 1 << 20) * (1 << 20));
-    t.free_space_floor_bytes = static_cast<std::uint64_t>(s.number("free_space_floor_mb", 64, 0, 1 << 20) * (1 << 20));
-    t.queue_capacity = static_cast<std::size_t>(s.integer("queue_capacity", static_cast<std::int64_t>(t.queue_capacity), 16,
-                                                          static_cast<std::int64_t>(telemetry::kMaxQueueCapacity)));
+    t.free_space_floor_bytes =
+        static_cast<std::uint64_t>(s.number("free_space_floor_mb", 64, 0, 1 << 20) * (1 << 20));
+    t.queue_capacity =
+        static_cast<std::size_t>(s.integer("queue_capacity", static_cast<std::int64_t>(t.queue_capacity), 16,
+                                           static_cast<std::int64_t>(telemetry::kMaxQueueCapacity)));
     s.finish();
   }
 }

@@ -23,13 +23,31 @@ TEST(LoadConfig, DefaultsWhenSectionAbsent) {
 }
 
 TEST(LoadConfig, ReportsEveryProblemAtOnce) {
-  testing::TempFile f("[daemon]\nloop_rate_hz = 5\nsocket_mode = \"0999\"\nalgorithms = \"magic\"\nbogus = 1\n");
+  testing::TempFile f(
+      "[daemon]\nloop_rate_hz = 5\nsocket_mode = \"0999\"\nalgorithms = \"magic\"\nbogus = 1\n");
   auto cfg = load_config(f.path());
   ASSERT_FALSE(cfg);
   EXPECT_THAT(cfg.error(), HasSubstr("daemon.loop_rate_hz: 5 is out of range"));
   EXPECT_THAT(cfg.error(), HasSubstr("daemon.socket_mode: \"0999\" is not an octal file mode"));
-  EXPECT_THAT(cfg.error(), HasSubstr("daemon.algorithms: \"magic\" is out of range; allowed: \"ours\", \"paper\""));
+  EXPECT_THAT(cfg.error(),
+              HasSubstr("daemon.algorithms: \"magic\" is out of range; allowed: \"ours\", \"paper\""));
   EXPECT_THAT(cfg.error(), HasSubstr("daemon.bogus: unknown key"));
+}
+
+TEST(LoadConfig, MxPositionGainsNeedProtocolTwo) {
+  testing::TempFile ok("[azimuth_servo]\nprotocol = 2\nposition_p_gain = 400\nposition_d_gain = 3000\n");
+  auto cfg = load_config(ok.path());
+  ASSERT_TRUE(cfg) << cfg.error();
+  EXPECT_EQ(cfg->devices.mx28.position_p_gain, 400);
+  EXPECT_EQ(cfg->devices.mx28.position_d_gain, 3000);
+  EXPECT_EQ(cfg->devices.mx28.position_i_gain, -1);  // not given: the factory value stays
+  testing::TempFile v1("[azimuth_servo]\nprotocol = 1\nposition_p_gain = 400\n");
+  auto bad = load_config(v1.path());
+  ASSERT_FALSE(bad);
+  EXPECT_THAT(bad.error(), HasSubstr("azimuth_servo.position_p_gain"));
+  EXPECT_THAT(bad.error(), HasSubstr("needs protocol = 2"));
+  testing::TempFile big("[azimuth_servo]\nprotocol = 2\nposition_d_gain = 20000\n");
+  EXPECT_FALSE(load_config(big.path()));
 }
 
 // The shipped configs must always validate (they are what the Pi and the bench run).

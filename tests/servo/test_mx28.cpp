@@ -325,6 +325,17 @@ TEST(Mx28P2, StartConfiguresVelocityModeAndZeroReturnDelay) {
   EXPECT_TRUE(rig.fake.commanded().torque_on);
 }
 
+TEST(Mx28P2, StartWritesConfiguredPositionGainsAndLeavesTheOthers) {
+  dxl::Mx28Config c = cfg(dxl::Mx28Mode::extended_position);
+  c.position_p_gain = 400;
+  c.position_d_gain = 3000;
+  Rig rig(2, c);
+  ASSERT_TRUE(rig.servo->start());
+  EXPECT_EQ(rig.fake.table_value(84, 2), 400U);   // Position P Gain
+  EXPECT_EQ(rig.fake.table_value(80, 2), 3000U);  // Position D Gain
+  EXPECT_EQ(rig.fake.table_value(82, 2), 0U);     // Position I Gain: factory value untouched
+}
+
 TEST(Mx28P2, ModesMapToOperatingModeRegister) {
   const std::pair<dxl::Mx28Mode, FakeMx28::Mode> cases[] = {
       {dxl::Mx28Mode::position, FakeMx28::Mode::position},

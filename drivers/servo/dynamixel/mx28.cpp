@@ -207,6 +207,12 @@ std::size_t Mx28::build_config_list(WriteList& list) const {
         break;
     }
     list[n++] = {p2::operating_mode, static_cast<std::uint32_t>(m)};
+    const std::pair<mx28::Item, int> gains[] = {{p2::position_d_gain, config_.position_d_gain},
+                                                {p2::position_i_gain, config_.position_i_gain},
+                                                {p2::position_p_gain, config_.position_p_gain}};
+    for (const auto& [item, value] : gains) {
+      if (value >= 0) list[n++] = {item, static_cast<std::uint32_t>(value)};
+    }
   }
   return n;
 }

@@ -42,6 +42,11 @@ struct Mx28Config {
   double position_speed_limit_rpm = 0.0;  // 1.0 position modes: Moving Speed (0 → firmware max)
   std::int32_t velocity_limit_units = mx28::p2::kVelocityLimitDefault;  // 2.0 goal clamp
   int verify_every_n_reads = 50;  // 0 disables the in-flight config check
+  // MX-28(2.0) Position D/I/P Gain registers (0..16383), written at start when ≥ 0; −1 leaves the
+  // factory value (0/0/850). Protocol 1.0 has other units and is refused by the config reader.
+  int position_d_gain = -1;
+  int position_i_gain = -1;
+  int position_p_gain = -1;
 };
 
 struct Mx28Error {

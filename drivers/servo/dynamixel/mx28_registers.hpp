@@ -74,6 +74,13 @@ inline constexpr Item torque_enable{64, 1};  // 1 also locks the EEPROM area (< 
 inline constexpr Item led{65, 1};
 inline constexpr Item status_return_level{68, 1};
 inline constexpr Item hardware_error_status{70, 1};
+// Control-loop gains (RAM; factory Velocity I/P 1920/100, Position D/I/P 0/0/850, HARDWARE.md §6.3).
+inline constexpr Item velocity_i_gain{76, 2};
+inline constexpr Item velocity_p_gain{78, 2};
+inline constexpr Item position_d_gain{80, 2};
+inline constexpr Item position_i_gain{82, 2};
+inline constexpr Item position_p_gain{84, 2};
+inline constexpr std::uint32_t kPositionGainMax = 16383;
 inline constexpr Item goal_pwm{100, 2};
 inline constexpr Item goal_velocity{104, 4};
 inline constexpr Item goal_position{116, 4};

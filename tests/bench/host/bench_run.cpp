@@ -25,6 +25,8 @@ constexpr double kDaemonStopGraceS = 3.0;
 constexpr double kPreflightPollS = 0.25;
 // Fade-in of the scenario's motion after the launch-pad phase (World::release_base).
 constexpr double kMotionRampS = 5.0;
+// Beyond the socket wait: how long the start-up gyro capture (state "calibrating") may take.
+constexpr double kStartupCaptureWaitS = 20.0;
 
 enum class Phase { waiting_socket, calibrating, fading_in, window };
 
@@ -172,8 +174,12 @@ SideReport run_side(const SideOptions& o, const sky::WmmModel& wmm) {
           world.release_base(kMotionRampS);
           phase = Phase::fading_in;
           phase_start_s = tr.t_s;
-        } else if (tr.t_s > o.socket_wait_s) {
+        } else if (!answered && tr.t_s > o.socket_wait_s) {
           side.note = "the status socket never answered in the pre-flight phase";
+          start_window(tr.t_s);
+        } else if (tr.t_s > o.socket_wait_s + kStartupCaptureWaitS) {
+          // The daemon's start-up gyro capture gives up after 15 s on its own; this is a backstop.
+          side.note = fmt::format("the daemon was still in \"{}\" {:.0f} s after start", state, tr.t_s);
           start_window(tr.t_s);
         }
       } else if (phase == Phase::fading_in) {

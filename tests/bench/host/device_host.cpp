@@ -103,6 +103,16 @@ void DeviceHost::actuate_mx28(models::Mx28Model& servo) {
     applied_mode_ = mode;
     mode_applied_ = true;
   }
+  if (options_.dxl_protocol == 2) {
+    // The position loop runs on whatever gains the daemon wrote (factory 0/0/850 otherwise).
+    const auto d = static_cast<int>(mx28_->table_value(80, 2));
+    const auto i = static_cast<int>(mx28_->table_value(82, 2));
+    const auto p = static_cast<int>(mx28_->table_value(84, 2));
+    const models::Mx28Params& now = servo.params();
+    if (d != now.position_d_gain || i != now.position_i_gain || p != now.position_p_gain) {
+      servo.set_position_gains(d, i, p);
+    }
+  }
   const double gear = servo.params().external_gear;  // horn turns `gear` times per gimbal turn
   if (mode == models::Mx28Mode::velocity) {
     double horn_rpm = 0.0;

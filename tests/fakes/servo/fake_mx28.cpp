@@ -109,6 +109,11 @@ void FakeMx28::reset_ram() {
     set_table_value(reg1::torque_limit.address, 2, table_value(reg1::max_torque.address, 2));
   } else {
     set_table_value(reg2::torque_enable.address, 1, 0);
+    set_table_value(reg2::velocity_i_gain.address, 2, 1920);  // factory gains, HARDWARE.md §6.3
+    set_table_value(reg2::velocity_p_gain.address, 2, 100);
+    set_table_value(reg2::position_d_gain.address, 2, 0);
+    set_table_value(reg2::position_i_gain.address, 2, 0);
+    set_table_value(reg2::position_p_gain.address, 2, 850);
     set_table_value(reg2::goal_velocity.address, 4, 0);
     set_table_value(reg2::goal_position.address, 4, table_value(reg2::present_position.address, 4));
   }

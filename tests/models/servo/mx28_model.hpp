@@ -69,7 +69,13 @@ class Mx28Model {
   void set_mode(Mx28Mode mode);
   void set_goal_pwm(double duty);                 // −1..1 of PWM Limit (PWM mode)
   void set_goal_velocity(double joint_rate_rps);  // at the gimbal (velocity mode)
-  void set_goal_position(double joint_rad);       // at the gimbal, multi-turn (extended position mode)
+  // Position D/I/P Gain registers as the daemon wrote them (control-table units, see Mx28Params).
+  void set_position_gains(int d_gain, int i_gain, int p_gain) {
+    p_.position_d_gain = d_gain;
+    p_.position_i_gain = i_gain;
+    p_.position_p_gain = p_gain;
+  }
+  void set_goal_position(double joint_rad);  // at the gimbal, multi-turn (extended position mode)
   // External torque on the gimbal axis [N·m] (cable, reaction to base angular acceleration −J_l·α).
   void set_load_torque(double torque_nm) { load_torque_nm_ = torque_nm; }
 

@@ -110,6 +110,12 @@ TEST(BenchEndToEnd, RealDaemonShortFloat) {
     // pre-flight fix, never on the machine's clock (a wrong sky).
     const auto st = nlohmann::json::parse(std::ifstream(out / side / "status.json"));
     EXPECT_NE(st["sky"]["utc_source"], "system_clock_fallback") << side;
+    if (std::string(side) == "ours") {
+      // The launch pad is still and the daemon holds the gimbal for its start-up gyro capture: it
+      // must pass (it never did while the gimbal slewed at once and the held MX-28 hunted).
+      EXPECT_EQ(st["calibration"]["gyro_bias_captured"], true) << st["calibration"].dump();
+      EXPECT_LT(st["calibration"]["gyro_bias_dps"].get<double>(), 2.0) << "a bias beyond the world's ±1 °/s";
+    }
   }
   fs::remove_all(out);
 }

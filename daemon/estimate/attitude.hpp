@@ -30,6 +30,14 @@ struct AttitudeEstimate {
 };
 
 enum class ImuUpdate : std::uint8_t { ok, initialised, accel_rejected, bad_dt };
+// The step since the previous IMU sample, from the samples' own times (advances last_t_ns); 0 when
+// it is not usable (not increasing, or a gap beyond max_dt_s): both filters then skip the sample.
+inline double sample_step_s(std::int64_t& last_t_ns, std::int64_t t_ns, double max_dt_s) {
+  const double dt_s = 1e-9 * static_cast<double>(t_ns - last_t_ns);
+  last_t_ns = t_ns;
+  return dt_s > 0.0 && dt_s <= max_dt_s ? dt_s : 0.0;
+}
+
 enum class MagUpdate : std::uint8_t {
   ok,
   heading_initialised,

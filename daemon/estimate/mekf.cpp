@@ -85,9 +85,8 @@ ImuUpdate Mekf::update_imu(const ImuSample& sample) {
     return ImuUpdate::initialised;
   }
 
-  const double dt_s = 1e-9 * static_cast<double>(sample.t_mono_ns - last_t_ns_);
-  last_t_ns_ = sample.t_mono_ns;
-  if (!(dt_s > 0.0) || dt_s > config_.max_dt_s) {
+  const double dt_s = sample_step_s(last_t_ns_, sample.t_mono_ns, config_.max_dt_s);
+  if (dt_s == 0.0) {
     return ImuUpdate::bad_dt;
   }
 

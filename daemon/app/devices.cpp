@@ -228,6 +228,28 @@ void Devices::cycle_azimuth(std::int64_t now_ns) {
     if (have_az_command_ && stale) ++az_stale_command_stops_;
     out = AzServoCommand{now_ns, AzCommandMode::velocity, 0.0, 0.0};
   }
+  if (calm_gains_configured() && out.calm_gains != calm_gains_applied_) {
+    // Gain schedule: this servo cycle writes the gains instead (one 5 ms cycle without a goal; the
+    // servo holds its last one). On failure the next cycle tries again.
+    const bool want_calm = out.calm_gains;
+    const auto& m = config_.mx28;
+    const int d = want_calm ? config_.calm_position_d_gain
+                            : (m.position_d_gain >= 0 ? m.position_d_gain : dxl::mx28::p2::kFactoryPositionDGain);
+    const int i = want_calm ? config_.calm_position_i_gain
+                            : (m.position_i_gain >= 0 ? m.position_i_gain : dxl::mx28::p2::kFactoryPositionIGain);
+    const int p = want_calm ? config_.calm_position_p_gain
+                            : (m.position_p_gain >= 0 ? m.position_p_gain : dxl::mx28::p2::kFactoryPositionPGain);
+    mx28_->async_set_position_gains(d, i, p, [this, want_calm](const Result<void, dxl::Mx28Error>& r) {
+      if (r) {
+        calm_gains_applied_ = want_calm;
+        ++az_gain_switches_;
+        spdlog::info("azimuth servo: {} position gains", want_calm ? "calm" : "start-up");
+      } else {
+        ++az_cycle_failures_;
+      }
+    });
+    return;
+  }
   if (out.mode == AzCommandMode::velocity && config_.mx28.mode != dxl::Mx28Mode::velocity) {
     // The servo runs its position loop (extended position mode): a rate command (calibration spin,
     // hold-still) becomes a goal advancing at that rate from where the joint is.
@@ -323,6 +345,8 @@ nlohmann::json Devices::status() const {
                     {"reconfigurations", c.reconfigurations},
                     {"status_with_error", c.status_with_error},
                     {"stale_command_stops", az_stale_command_stops_},
+                    {"calm_gains", calm_gains_applied_},
+                    {"gain_switches", az_gain_switches_},
                     {"cycle_failures", az_cycle_failures_},
                     {"transactions", bc.transactions},
                     {"attempt_timeouts", bc.attempt_timeouts},

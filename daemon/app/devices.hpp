@@ -81,6 +81,11 @@ class Devices {
   std::unique_ptr<drivers::dynamixel::Bus> dxl_bus_;
   std::unique_ptr<drivers::dynamixel::Mx28> mx28_;
   bool mx28_started_ = false;
+  bool calm_gains_configured() const {
+    return config_.calm_position_p_gain >= 0 && config_.dynamixel_bus.protocol == drivers::dynamixel::Protocol::v2;
+  }
+  bool calm_gains_applied_ = false;
+  std::uint64_t az_gain_switches_ = 0;
   std::int64_t mx28_retry_at_ns_ = 0;
   std::int64_t mx28_retry_delay_ns_ = 200'000'000;
   AzServoCommand last_az_command_{};

@@ -54,6 +54,11 @@ struct DevicesConfig {
   drivers::dynamixel::BusConfig dynamixel_bus;
   drivers::dynamixel::Mx28Config mx28;
   std::optional<drivers::gpio::LineConfig> dynamixel_direction_line;
+  // MX-28(2.0) position gains while the payload is calm (control::CalmDetector); −1: no schedule.
+  // Leaving calm restores the start-up gains (mx28.position_*_gain, or the factory 0/0/850).
+  int calm_position_d_gain = -1;
+  int calm_position_i_gain = -1;
+  int calm_position_p_gain = -1;
   double servo_cycle_hz = 200.0;          // command + state read cycles per second
   double command_timeout_s = 0.1;         // no fresh command for this long: stop the azimuth
   bool elevation_enabled = true;

@@ -113,6 +113,22 @@ void read_azimuth(Section s, DevicesConfig& d) {
     *field =
         static_cast<int>(s.integer(key, 0, 0, static_cast<std::int64_t>(dxl::mx28::p2::kPositionGainMax)));
   }
+  const std::pair<const char*, int*> calm_gains[] = {{"calm_position_d_gain", &d.calm_position_d_gain},
+                                                     {"calm_position_i_gain", &d.calm_position_i_gain},
+                                                     {"calm_position_p_gain", &d.calm_position_p_gain}};
+  int calm_set = 0;
+  for (const auto& [key, field] : calm_gains) {
+    if (!s.has(key)) continue;
+    ++calm_set;
+    if (b.protocol != dxl::Protocol::v2) {
+      s.error(key, "position gains are set in MX-28(2.0) units: needs protocol = 2");
+    }
+    *field =
+        static_cast<int>(s.integer(key, 0, 0, static_cast<std::int64_t>(dxl::mx28::p2::kPositionGainMax)));
+  }
+  if (calm_set != 0 && calm_set != 3) {
+    s.error("calm_position_p_gain", "give all three calm_position_{d,i,p}_gain or none");
+  }
   d.servo_cycle_hz = s.number("cycle_hz", d.servo_cycle_hz, 1.0, 1000.0);
   d.command_timeout_s = s.number("command_timeout_s", d.command_timeout_s, 0.01, 10.0);
   d.dynamixel_direction_line = read_line(s, "direction_gpio");

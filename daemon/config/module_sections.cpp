@@ -77,6 +77,9 @@ void read_module_sections(Section& root, DaemonConfig& c) {
     if (c.devices.mx28.position_p_gain > 0) {
       k.az.position_lead_s = 1.0 / (27.6 * static_cast<double>(c.devices.mx28.position_p_gain) / 850.0);
     }
+    if (c.devices.calm_position_p_gain > 0) {
+      k.az.calm_position_lead_s = 1.0 / (27.6 * static_cast<double>(c.devices.calm_position_p_gain) / 850.0);
+    }
     // The azimuth drive must match the servo's operating mode.
     const auto servo_mode = c.devices.mx28.mode;
     if (k.az.drive == control::AzDrive::position && servo_mode == drivers::dynamixel::Mx28Mode::velocity) {

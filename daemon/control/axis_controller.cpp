@@ -25,7 +25,9 @@ AzAxisOutput AzAxisController::step(const AzAxisInput& in, double dt_s) {
       break;
     }
     case AzDrive::position:
-      out.joint_rad = in.ref_rad + ff_rate * cfg_.position_lead_s;
+      out.joint_rad =
+          in.ref_rad + ff_rate * (in.calm && cfg_.calm_position_lead_s > 0.0 ? cfg_.calm_position_lead_s
+                                                                             : cfg_.position_lead_s);
       out.joint_rate_rps = ff_rate;
       break;
     case AzDrive::pwm: {

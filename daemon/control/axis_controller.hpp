@@ -42,6 +42,8 @@ struct AzAxisConfig {
   // position drive: the MX-28's factory P loop has K = KPP·(12 V/885)·(4096/2π pulses/rad)/(Kb·193)
   // = 6.64·0.01356·651.9/2.123 = 27.6 1/s, so lead = 1/K = 0.036 s (HARDWARE.md §6.3, CONTROL.md §1).
   double position_lead_s = 1.0 / 27.6;
+  // The lead while the servo runs its calm position gains (same rule, their P gain); 0: as above.
+  double calm_position_lead_s = 0.0;
   // pwm drive: CONTROL.md §3 design C at 200 Hz: 223.5 V/rad, 2235 V/(rad·s), 1.34 V·s/rad, β = 0.5,
   // γ = 0, N = 10, clamped to the 12 V supply.
   PidConfig pwm_pid{.kp = 223.5,
@@ -64,6 +66,7 @@ struct AzAxisInput {
   double ref_rate_rps = 0.0;  // feed-forward joint rate
   double meas_rad = 0.0;      // encoder
   double meas_rate_rps = 0.0;
+  bool calm = false;  // the servo runs its calm position gains (CalmDetector)
 };
 
 struct AzAxisOutput {

@@ -12,7 +12,8 @@ PointingController::PointingController(const PointingControllerConfig& config)
       el_(config.el),
       el_predictor_(config.el_predictor),
       paper_az_(config.paper_az),
-      paper_el_(config.paper_el) {
+      paper_el_(config.paper_el),
+      calm_(config.calm) {
   reset(cfg_.stow_el_rad);
 }
 
@@ -74,6 +75,7 @@ ControlOutputs PointingController::step(const ControlInputs& in) {
     // Bumpless entry: the controllers continue from where the joints are.
     az_.reset(in.az_servo.joint_rad);
     el_.reset(el_cmd_rad_);
+    calm_.reset();
     const AzEl seen = azel_of(boresight);
     paper_az_meas_rad_ = nearest_turn(seen.az_rad, in.az_servo.joint_rad);
     paper_az_.reset(paper_az_meas_rad_, in.az_servo.joint_rad);
@@ -153,9 +155,12 @@ void PointingController::command_tracking(const ControlInputs& in, const Eigen::
       Eigen::Vector3d::UnitZ() * in.az_servo.joint_rate_rps;
   const JointRates rates =
       inverse_rates(in.target.azel, in.target.sky_rates_rps, r_base, omega_base, cfg_.el_limits);
+  const Eigen::Vector3d omega_stage_ned = in.attitude.q_elev_to_ned.normalized() * in.attitude.gyro_elev_rps;
+  out.az.calm_gains = calm_.update(omega_base.z(), omega_stage_ned.z(), dt_s);
 
-  const AzAxisOutput az =
-      az_.step({inv.joints.az_rad, rates.az_rps, in.az_servo.joint_rad, in.az_servo.joint_rate_rps}, dt_s);
+  const AzAxisOutput az = az_.step(
+      {inv.joints.az_rad, rates.az_rps, in.az_servo.joint_rad, in.az_servo.joint_rate_rps, out.az.calm_gains},
+      dt_s);
   switch (az.drive) {
     case AzDrive::velocity:
       out.az.mode = AzCommandMode::velocity;

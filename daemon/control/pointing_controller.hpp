@@ -10,6 +10,7 @@
 #include <Eigen/Geometry>
 
 #include "daemon/control/axis_controller.hpp"
+#include "daemon/control/calm_detector.hpp"
 #include "daemon/control/kinematics.hpp"
 #include "daemon/control/mode.hpp"
 #include "daemon/control/paper_pid.hpp"
@@ -27,6 +28,7 @@ struct PointingControllerConfig {
   ElAxisConfig el{};
   ElServoPredictorConfig el_predictor{};
   ModeConfig mode{};
+  CalmDetectorConfig calm{};  // azimuth gain schedule (daemon/control/calm_detector.hpp)
   // Baseline "paper": goal angles from the PID, clamped to the travel (el) / ±one turn of slack (az).
   PaperPidConfig paper_az{};
   PaperPidConfig paper_el{
@@ -102,6 +104,7 @@ class PointingController {
   ElServoPredictor el_predictor_;
   PaperPid paper_az_;
   PaperPid paper_el_;
+  CalmDetector calm_;
   Mode previous_mode_ = Mode::init;
   double el_cmd_rad_ = 0.0;
   double az_hold_rad_ = 0.0;

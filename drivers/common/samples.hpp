@@ -73,6 +73,7 @@ struct AzServoCommand {
   AzCommandMode mode = AzCommandMode::velocity;
   double joint_rate_rps = 0.0;  // velocity mode
   double joint_rad = 0.0;       // position mode (continuous)
+  bool calm_gains = false;      // the payload is calm: use the servo's calm position gains if set
 };
 
 // Elevation PWM servo command, gimbal joint angle (the driver maps to pulse width, clamps to limits).

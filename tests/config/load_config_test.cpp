@@ -50,6 +50,31 @@ TEST(LoadConfig, MxPositionGainsNeedProtocolTwo) {
   EXPECT_FALSE(load_config(big.path()));
 }
 
+TEST(LoadConfig, CalmPositionGainsComeAsASetOnProtocolTwoAndSetTheirLead) {
+  testing::TempFile ok(
+      "[azimuth_servo]\nprotocol = 2\ncalm_position_d_gain = 3000\ncalm_position_i_gain = 0\n"
+      "calm_position_p_gain = 400\n");
+  auto cfg = load_config(ok.path());
+  ASSERT_TRUE(cfg) << cfg.error();
+  EXPECT_EQ(cfg->devices.calm_position_p_gain, 400);
+  EXPECT_EQ(cfg->devices.calm_position_d_gain, 3000);
+  EXPECT_EQ(cfg->devices.calm_position_i_gain, 0);
+  // The lead follows each set's P gain: factory 850 → 1/27.6 s, calm 400 → 850/(27.6·400) s.
+  EXPECT_NEAR(cfg->control.az.position_lead_s, 1.0 / 27.6, 1e-12);
+  EXPECT_NEAR(cfg->control.az.calm_position_lead_s, 850.0 / (27.6 * 400.0), 1e-12);
+  testing::TempFile partial("[azimuth_servo]\nprotocol = 2\ncalm_position_p_gain = 400\n");
+  auto bad = load_config(partial.path());
+  ASSERT_FALSE(bad);
+  EXPECT_THAT(bad.error(), HasSubstr("give all three calm_position_{d,i,p}_gain"));
+  testing::TempFile v1(
+      "[azimuth_servo]\nprotocol = 1\ncalm_position_d_gain = 1\ncalm_position_i_gain = 0\n"
+      "calm_position_p_gain = 400\n");
+  bad = load_config(v1.path());
+  ASSERT_FALSE(bad);
+  EXPECT_THAT(bad.error(), HasSubstr("azimuth_servo.calm_position_d_gain"));
+  EXPECT_THAT(bad.error(), HasSubstr("needs protocol = 2"));
+}
+
 // The shipped configs must always validate (they are what the Pi and the bench run).
 TEST(LoadConfig, ShippedConfigsAreValid) {
   const char* src = std::getenv("POINTING_SOURCE_DIR");

@@ -336,6 +336,30 @@ TEST(Mx28P2, StartWritesConfiguredPositionGainsAndLeavesTheOthers) {
   EXPECT_EQ(rig.fake.table_value(82, 2), 0U);     // Position I Gain: factory value untouched
 }
 
+TEST(Mx28P2, GainsChangedInFlightAreWrittenAndKeptByTheConfigCheck) {
+  dxl::Mx28Config c = cfg(dxl::Mx28Mode::extended_position);
+  c.verify_every_n_reads = 1;  // check one configured item per state read
+  Rig rig(2, c);
+  ASSERT_TRUE(rig.servo->start());
+  EXPECT_EQ(rig.fake.table_value(84, 2), 850U);  // factory P
+  ASSERT_TRUE(rig.servo->set_position_gains_sync(3000, 0, 400));
+  EXPECT_EQ(rig.fake.table_value(80, 2), 3000U);
+  EXPECT_EQ(rig.fake.table_value(82, 2), 0U);
+  EXPECT_EQ(rig.fake.table_value(84, 2), 400U);
+  // A full round of the in-flight check finds the new gains configured, not a mismatch.
+  for (int i = 0; i < 12; ++i) {
+    ASSERT_TRUE(rig.servo->read_state_sync());
+  }
+  EXPECT_EQ(rig.servo->counters().config_mismatches, 0U);
+  EXPECT_EQ(rig.fake.table_value(84, 2), 400U);
+  // Out of range, and not on protocol 1.0 (other units): refused, nothing written.
+  EXPECT_FALSE(rig.servo->set_position_gains_sync(3000, 0, 16384));
+  EXPECT_EQ(rig.fake.table_value(84, 2), 400U);
+  Rig p1(1, cfg(dxl::Mx28Mode::extended_position));
+  ASSERT_TRUE(p1.servo->start());
+  EXPECT_FALSE(p1.servo->set_position_gains_sync(0, 0, 32));
+}
+
 TEST(Mx28P2, ModesMapToOperatingModeRegister) {
   const std::pair<dxl::Mx28Mode, FakeMx28::Mode> cases[] = {
       {dxl::Mx28Mode::position, FakeMx28::Mode::position},

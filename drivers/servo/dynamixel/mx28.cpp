@@ -601,6 +601,34 @@ void Mx28::async_cycle(const AzServoCommand& cmd, StateHandler done) {
   });
 }
 
+void Mx28::async_set_position_gains(int d_gain, int i_gain, int p_gain, DoneHandler done) {
+  constexpr auto kMaxGain = static_cast<int>(mx28::p2::kPositionGainMax);
+  if (protocol() != Protocol::v2 || d_gain < 0 || d_gain > kMaxGain || i_gain < 0 || i_gain > kMaxGain ||
+      p_gain < 0 || p_gain > kMaxGain) {
+    done(Unexpected{Mx28Error{Mx28Error::Kind::rejected, BusStatus::ok, 0}});
+    return;
+  }
+  config_.position_d_gain = d_gain;
+  config_.position_i_gain = i_gain;
+  config_.position_p_gain = p_gain;
+  WriteList list{};
+  list[0] = {mx28::p2::position_d_gain, static_cast<std::uint32_t>(d_gain)};
+  list[1] = {mx28::p2::position_i_gain, static_cast<std::uint32_t>(i_gain)};
+  list[2] = {mx28::p2::position_p_gain, static_cast<std::uint32_t>(p_gain)};
+  async_write_list(list, 3, 0, std::move(done));
+}
+
+Result<void, Mx28Error> Mx28::set_position_gains_sync(int d_gain, int i_gain, int p_gain) {
+  bool done = false;
+  Result<void, Mx28Error> out = Unexpected{Mx28Error{Mx28Error::Kind::bus, BusStatus::timeout, 0}};
+  async_set_position_gains(d_gain, i_gain, p_gain, [&](const Result<void, Mx28Error>& r) {
+    out = r;
+    done = true;
+  });
+  run_until(done, 4 * (bus_.config().retries + 1) * bus_.attempt_timeout_ns(16) + 200'000'000LL);
+  return out;
+}
+
 Result<AzServoState, Mx28Error> Mx28::read_state_sync() {
   bool done = false;
   Result<AzServoState, Mx28Error> out = Unexpected{Mx28Error{Mx28Error::Kind::bus, BusStatus::timeout, 0}};

@@ -91,6 +91,10 @@ class Mx28 {
   void async_cycle(const AzServoCommand& cmd, StateHandler done);
   void async_command(const AzServoCommand& cmd, DoneHandler done);
   void async_read_state(StateHandler done);
+  // MX-28(2.0) only: write new Position D/I/P gains (each 0..16383) and make them the configured
+  // values, so the in-flight check keeps them instead of restoring the start-up set.
+  void async_set_position_gains(int d_gain, int i_gain, int p_gain, DoneHandler done);
+  Result<void, Mx28Error> set_position_gains_sync(int d_gain, int i_gain, int p_gain);
 
   const Mx28Counters& counters() const noexcept { return counters_; }
   const AzServoState& last_state() const noexcept { return last_state_; }

@@ -95,7 +95,7 @@ TEST(BenchEndToEnd, RealDaemonShortFloat) {
   int status = 0;
   const std::string cmd =
       bin_dir() +
-      "/pointing-bench --scenario float --duration 10 --seed 11 --no-plots --calibration-timeout 35 --out " +
+      "/pointing-bench --scenario float --duration 20 --seed 11 --no-plots --calibration-timeout 35 --out " +
       out.string() + " 2>/dev/null";
   const std::string stdout_text = run(cmd, &status);
   ASSERT_EQ(status, 0) << stdout_text;
@@ -115,6 +115,10 @@ TEST(BenchEndToEnd, RealDaemonShortFloat) {
       // must pass (it never did while the gimbal slewed at once and the held MX-28 hunted).
       EXPECT_EQ(st["calibration"]["gyro_bias_captured"], true) << st["calibration"].dump();
       EXPECT_LT(st["calibration"]["gyro_bias_dps"].get<double>(), 2.0) << "a bias beyond the world's ±1 °/s";
+      // Float is calm (0.2 °/s base spin): after the detector's 5 s average and 10 s dwell the
+      // daemon has switched the MX-28 to the calm position gains of config/bench.toml.
+      EXPECT_EQ(st["devices"]["azimuth"]["calm_gains"], true) << st["devices"]["azimuth"].dump();
+      EXPECT_GE(st["devices"]["azimuth"]["gain_switches"].get<int>(), 1);
     }
   }
   fs::remove_all(out);

@@ -1,0 +1,52 @@
+#pragma once
+// Decides when the payload is calm enough for the azimuth servo's soft position gains.
+//
+// The MX-28's factory position loop (P 850) hunts in its 20′ backlash (0.06° RMS at the gimbal on the
+// bench's servo model); a softer loop (e.g. P 400 / D 3000) holds 0.035° but lags a fast base spin
+// (turbulent ascent: 25.7 °/s RMS, paper "RMS velocity" table; float: 0.20 °/s). So the gains are
+// scheduled on the base's own rotation about the azimuth axis: calm after its RMS has stayed below
+// `enter` for `dwell`, stiff again at once when the RMS passes `exit` or the rate passes `spike`
+// (a tethered gust reaches 90 °/s within half a second, CONTROL.md §4).
+//
+// The base rate is the gyro's minus the encoder's, and a holding MX-28 reports its hunting in ±2
+// counts as velocity readings of a few 0.69 °/s units (Present Velocity, 0.229 rpm at the horn,
+// 1:2 gear), with single readings far off on the bench (33 °/s once, just after a gain change): so
+// it is low-passed first (τ 1 s; the float spin's spectrum sits below 0.2 Hz, CONTROL.md §4). The
+// fast check is on the gyro alone: the stage's rate about the vertical, which a gust drives for
+// tens of milliseconds before the servo catches up (its position loop lags 36–77 ms), averaged over
+// 50 ms because a hunting step of one encoder count in one 5 ms sample already reads ~18 °/s.
+namespace pointing::control {
+
+struct CalmDetectorConfig {
+  double enter_rms_rps = 1.0 * 3.14159265358979323846 / 180.0;  // 5× the float RMS
+  double exit_rms_rps = 2.0 * 3.14159265358979323846 / 180.0;
+  double spike_rps = 5.0 * 3.14159265358979323846 / 180.0;         // on the low-passed rate
+  double stage_spike_rps = 10.0 * 3.14159265358979323846 / 180.0;  // on the stage's gyro rate
+  double stage_lowpass_s = 0.05;
+  double lowpass_s = 1.0;
+  double averaging_s = 5.0;  // one pendulum period (CONTROL.md §4: 0.2 Hz)
+  double dwell_s = 5.0;      // with the average: two pendulum periods of quiet before the soft gains
+};
+
+class CalmDetector {
+ public:
+  explicit CalmDetector(const CalmDetectorConfig& config = {}) : cfg_(config) {}
+  // One control tick: the base rate about its azimuth axis (gyro minus encoder), the elevation
+  // stage's rate about the vertical (gyro alone) and the tick length.
+  bool update(double base_az_rate_rps, double stage_vertical_rate_rps, double dt_s);
+  bool calm() const { return calm_; }
+  double rms_rps() const;
+  // Forget the history (mode change, servo restart): start stiff.
+  void reset();
+
+ private:
+  CalmDetectorConfig cfg_;
+  double filtered_rps_ = 0.0;
+  double stage_filtered_rps_ = 0.0;
+  double mean_square_ = 0.0;
+  double filled_s_ = 0.0;
+  double below_s_ = 0.0;
+  bool calm_ = false;
+};
+
+}  // namespace pointing::control

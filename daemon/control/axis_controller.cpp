@@ -11,6 +11,7 @@ AzAxisController::AzAxisController(const AzAxisConfig& config)
 void AzAxisController::reset(double meas_rad) {
   rate_pid_.reset(meas_rad, meas_rad, 0.0);
   pwm_pid_.reset(meas_rad, meas_rad, 0.0);
+  lead_rate_rps_ = 0.0;
 }
 
 AzAxisOutput AzAxisController::step(const AzAxisInput& in, double dt_s) {
@@ -24,12 +25,15 @@ AzAxisOutput AzAxisController::step(const AzAxisInput& in, double dt_s) {
       out.joint_rad = in.ref_rad;
       break;
     }
-    case AzDrive::position:
-      out.joint_rad =
-          in.ref_rad + ff_rate * (in.calm && cfg_.calm_position_lead_s > 0.0 ? cfg_.calm_position_lead_s
-                                                                             : cfg_.position_lead_s);
+    case AzDrive::position: {
+      const double tau_s = in.calm ? cfg_.calm_lead_rate_lowpass_s : cfg_.lead_rate_lowpass_s;
+      lead_rate_rps_ += (tau_s > dt_s ? dt_s / tau_s : 1.0) * (ff_rate - lead_rate_rps_);
+      const double lead_s =
+          in.calm && cfg_.calm_position_lead_s > 0.0 ? cfg_.calm_position_lead_s : cfg_.position_lead_s;
+      out.joint_rad = in.ref_rad + lead_rate_rps_ * lead_s;
       out.joint_rate_rps = ff_rate;
       break;
+    }
     case AzDrive::pwm: {
       const double volts = pwm_pid_.step(in.ref_rad, in.meas_rad, dt_s, ff_rate * cfg_.back_emf_v_per_rps);
       out.pwm_duty = std::clamp(volts / cfg_.supply_v, -1.0, 1.0);

@@ -44,6 +44,13 @@ struct AzAxisConfig {
   double position_lead_s = 1.0 / 27.6;
   // The lead while the servo runs its calm position gains (same rule, their P gain); 0: as above.
   double calm_position_lead_s = 0.0;
+  // The rate the lead multiplies is low-passed: it is the gyro's base rate minus the encoder's, and
+  // the MX-28's velocity readout carries its hunting (±2 counts, a few 0.69 °/s units; on the bench
+  // 2.6 °/s RMS at float, which through a 77 ms lead jittered the goal by 0.20°). The base spin
+  // itself is narrow-band (CONTROL.md §4: lags of 0.3 s turbulent, 1 s float): 20 ms costs
+  // 1 °/s of lag at the turbulent 48 °/s² RMS, and while calm (float: 0.17 °/s²) 0.5 s costs 0.1 °/s.
+  double lead_rate_lowpass_s = 0.02;
+  double calm_lead_rate_lowpass_s = 0.5;
   // pwm drive: CONTROL.md §3 design C at 200 Hz: 223.5 V/rad, 2235 V/(rad·s), 1.34 V·s/rad, β = 0.5,
   // γ = 0, N = 10, clamped to the 12 V supply.
   PidConfig pwm_pid{.kp = 223.5,
@@ -87,6 +94,7 @@ class AzAxisController {
   AzAxisConfig cfg_;
   Pid rate_pid_;
   Pid pwm_pid_;
+  double lead_rate_rps_ = 0.0;  // low-passed feed-forward rate for the position lead
 };
 
 struct ElAxisConfig {

@@ -1,7 +1,8 @@
 // CTL-19: per-axis laws (daemon/control/axis_controller.hpp): limits, slew, lead, predictor.
-#include <gtest/gtest.h>
-
+#include <algorithm>
 #include <cmath>
+
+#include <gtest/gtest.h>
 
 #include "daemon/control/axis_controller.hpp"
 
@@ -38,9 +39,31 @@ TEST(ElAxis, IntegralTrimIsBounded) {
 TEST(AzAxis, PositionDriveLeadsByRateOverLoopGain) {
   AzAxisController az;  // default: position drive
   az.reset(0.0);
-  const AzAxisOutput out = az.step({1.0, 0.2, 0.9, 0.2}, kDt);
+  AzAxisOutput out;
+  for (int k = 0; k < 200; ++k) out = az.step({1.0, 0.2, 0.9, 0.2}, kDt);  // past the 20 ms low-pass
   EXPECT_EQ(out.drive, AzDrive::position);
   EXPECT_NEAR(out.joint_rad, 1.0 + 0.2 / 27.6, 1e-12);
+}
+
+TEST(AzAxis, PositionLeadRateIsLowPassedLongerWhileCalm) {
+  // Hunting readout: ±2.6 °/s alternating each tick on a steady 0.2 °/s; the goal must not carry it.
+  AzAxisConfig cfg;
+  cfg.calm_position_lead_s = 850.0 / (27.6 * 400.0);
+  for (const bool calm : {false, true}) {
+    AzAxisController az(cfg);
+    az.reset(0.0);
+    double lo = 1e9, hi = -1e9;
+    for (int k = 0; k < 2000; ++k) {
+      const double rate = (0.2 + (k % 2 ? 2.6 : -2.6)) * kDeg;
+      const double goal = az.step({0.0, rate, 0.0, rate, calm}, kDt).joint_rad;
+      if (k > 1000) lo = std::min(lo, goal), hi = std::max(hi, goal);
+    }
+    const double lead_s = calm ? cfg.calm_position_lead_s : cfg.position_lead_s;
+    const double tau_s = calm ? cfg.calm_lead_rate_lowpass_s : cfg.lead_rate_lowpass_s;
+    // Unfiltered the goal would swing by 2·2.6 °/s·lead (0.19° stiff, 0.40° calm).
+    EXPECT_LT((hi - lo) / kDeg, 2.0 * 2.6 * lead_s * kDt / tau_s * 1.1) << calm;
+    EXPECT_NEAR(0.5 * (hi + lo) / kDeg, 0.2 * lead_s, 0.01) << calm;
+  }
 }
 
 TEST(AzAxis, VelocityDriveSaturatesAtNoLoadSpeed) {

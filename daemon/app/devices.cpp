@@ -233,12 +233,11 @@ void Devices::cycle_azimuth(std::int64_t now_ns) {
     // servo holds its last one). On failure the next cycle tries again.
     const bool want_calm = out.calm_gains;
     const auto& m = config_.mx28;
-    const int d = want_calm ? config_.calm_position_d_gain
-                            : (m.position_d_gain >= 0 ? m.position_d_gain : dxl::mx28::p2::kFactoryPositionDGain);
-    const int i = want_calm ? config_.calm_position_i_gain
-                            : (m.position_i_gain >= 0 ? m.position_i_gain : dxl::mx28::p2::kFactoryPositionIGain);
-    const int p = want_calm ? config_.calm_position_p_gain
-                            : (m.position_p_gain >= 0 ? m.position_p_gain : dxl::mx28::p2::kFactoryPositionPGain);
+    const auto startup = [](int configured, int factory) { return configured >= 0 ? configured : factory; };
+    namespace p2 = dxl::mx28::p2;
+    const int d = want_calm ? config_.calm_position_d_gain : startup(m.position_d_gain, p2::kFactoryPositionDGain);
+    const int i = want_calm ? config_.calm_position_i_gain : startup(m.position_i_gain, p2::kFactoryPositionIGain);
+    const int p = want_calm ? config_.calm_position_p_gain : startup(m.position_p_gain, p2::kFactoryPositionPGain);
     mx28_->async_set_position_gains(d, i, p, [this, want_calm](const Result<void, dxl::Mx28Error>& r) {
       if (r) {
         calm_gains_applied_ = want_calm;

@@ -3,6 +3,7 @@
 
 #include <array>
 #include <cmath>
+#include <string>
 
 #include "daemon/config/sections.hpp"
 
@@ -78,6 +79,24 @@ void read_hmc(Section s, DevicesConfig& d) {
   s.finish();
 }
 
+// Reads `<prefix>{d,i,p}_gain` where given (MX-28(2.0) units, protocol 2 only); returns how many were.
+int read_position_gains(Section& s, dxl::Protocol protocol, const std::string& prefix, int& d_gain,
+                        int& i_gain, int& p_gain) {
+  const std::pair<std::string, int*> gains[] = {
+      {prefix + "d_gain", &d_gain}, {prefix + "i_gain", &i_gain}, {prefix + "p_gain", &p_gain}};
+  int given = 0;
+  for (const auto& [key, field] : gains) {
+    if (!s.has(key)) continue;
+    ++given;
+    if (protocol != dxl::Protocol::v2) {
+      s.error(key, "position gains are set in MX-28(2.0) units: needs protocol = 2");
+    }
+    *field =
+        static_cast<int>(s.integer(key, 0, 0, static_cast<std::int64_t>(dxl::mx28::p2::kPositionGainMax)));
+  }
+  return given;
+}
+
 void read_azimuth(Section s, DevicesConfig& d) {
   auto& b = d.dynamixel_bus;
   auto& m = d.mx28;
@@ -101,31 +120,11 @@ void read_azimuth(Section s, DevicesConfig& d) {
   m.zero_offset_counts = s.integer("zero_offset_counts", 0, -1'000'000, 1'000'000);
   m.verify_every_n_reads =
       static_cast<int>(s.integer("verify_every_n_reads", m.verify_every_n_reads, 0, 100000));
-  // Position-loop gains in MX-28(2.0) control-table units (KPP = P/128, KPI = I/65536, KPD = D/16).
-  const std::pair<const char*, int*> gains[] = {{"position_d_gain", &m.position_d_gain},
-                                                {"position_i_gain", &m.position_i_gain},
-                                                {"position_p_gain", &m.position_p_gain}};
-  for (const auto& [key, field] : gains) {
-    if (!s.has(key)) continue;
-    if (b.protocol != dxl::Protocol::v2) {
-      s.error(key, "position gains are set in MX-28(2.0) units: needs protocol = 2");
-    }
-    *field =
-        static_cast<int>(s.integer(key, 0, 0, static_cast<std::int64_t>(dxl::mx28::p2::kPositionGainMax)));
-  }
-  const std::pair<const char*, int*> calm_gains[] = {{"calm_position_d_gain", &d.calm_position_d_gain},
-                                                     {"calm_position_i_gain", &d.calm_position_i_gain},
-                                                     {"calm_position_p_gain", &d.calm_position_p_gain}};
-  int calm_set = 0;
-  for (const auto& [key, field] : calm_gains) {
-    if (!s.has(key)) continue;
-    ++calm_set;
-    if (b.protocol != dxl::Protocol::v2) {
-      s.error(key, "position gains are set in MX-28(2.0) units: needs protocol = 2");
-    }
-    *field =
-        static_cast<int>(s.integer(key, 0, 0, static_cast<std::int64_t>(dxl::mx28::p2::kPositionGainMax)));
-  }
+  // Position-loop gains in MX-28(2.0) control-table units (KPP = P/128, KPI = I/65536, KPD = D/16):
+  // the start-up set, and the set the daemon switches to while the payload is calm.
+  read_position_gains(s, b.protocol, "position_", m.position_d_gain, m.position_i_gain, m.position_p_gain);
+  const int calm_set = read_position_gains(s, b.protocol, "calm_position_", d.calm_position_d_gain,
+                                           d.calm_position_i_gain, d.calm_position_p_gain);
   if (calm_set != 0 && calm_set != 3) {
     s.error("calm_position_p_gain", "give all three calm_position_{d,i,p}_gain or none");
   }

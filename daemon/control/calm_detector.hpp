@@ -1,9 +1,9 @@
 #pragma once
 // Decides when the payload is calm enough for the azimuth servo's soft position gains.
 //
-// The MX-28's factory position loop (P 850) hunts in its 20′ backlash (0.06° RMS at the gimbal on the
-// bench's servo model); a softer loop (e.g. P 400 / D 3000) holds 0.035° but lags a fast base spin
-// (turbulent ascent: 25.7 °/s RMS, paper "RMS velocity" table; float: 0.20 °/s). So the gains are
+// On the bench a softer MX-28 position loop (P 400 / D 3000 against the factory P 850) pointed better
+// at float (accuracy 0.042° vs 0.049°, seed 9001) but lagged the turbulent spin (stability 0.85° vs
+// 0.57°; 25.7 °/s RMS, paper "RMS velocity" table; float: 0.20 °/s). So the gains are
 // scheduled on the base's own rotation about the azimuth axis: calm after its RMS has stayed below
 // `enter` for `dwell`, stiff again at once when the RMS passes `exit` or the rate passes `spike`
 // (a tethered gust reaches 90 °/s within half a second, CONTROL.md §4).

@@ -67,8 +67,20 @@ void Mekf::apply_correction(const Eigen::Matrix<double, 6, 1>& dx) {
   bias_rps_ += dx.tail<3>();
 }
 
+void Mekf::set_accel_correction(const AccelCorrection& correction) {
+  // Bound on the gravity direction's move: the offset change over 1 g plus the largest gain change.
+  const double shift_rad =
+      (correction.offset_mps2 - config_.accel_correction.offset_mps2).norm() / config_.gravity_mps2 +
+      (correction.gain - config_.accel_correction.gain).cwiseAbs().maxCoeff();
+  config_.accel_correction = correction;
+  if (initialised_) {
+    p_.block<3, 3>(0, 0) += Eigen::Matrix3d::Identity() * shift_rad * shift_rad;
+  }
+}
+
 ImuUpdate Mekf::update_imu(const ImuSample& sample) {
-  const Eigen::Vector3d accel = config_.q_imu_chip_to_elev * to_eigen(sample.accel_mps2);
+  const Eigen::Vector3d accel =
+      config_.q_imu_chip_to_elev * config_.accel_correction.apply(to_eigen(sample.accel_mps2));
   const Eigen::Vector3d gyro = config_.q_imu_chip_to_elev * to_eigen(sample.gyro_rps);
   temp_c_ = sample.temp_c;
   const double accel_norm = accel.norm();

@@ -19,6 +19,7 @@
 
 #include <Eigen/Dense>
 
+#include "daemon/estimate/accel_calibration.hpp"
 #include "daemon/estimate/attitude.hpp"
 #include "daemon/estimate/mag_calibration.hpp"
 
@@ -28,6 +29,8 @@ struct MekfConfig {
   Eigen::Quaterniond q_imu_chip_to_elev = Eigen::Quaterniond::Identity();
   Eigen::Quaterniond q_mag_chip_to_az = Eigen::Quaterniond::Identity();
   MagCalibration mag_calibration{};
+  // Six-position accelerometer calibration (chip axes, applied before the mounting rotation).
+  AccelCorrection accel_correction{};
   // Gyro angle random walk: 0.005 °/s/√Hz (PS-MPU-6000A §6.1, CONTROL.md §5).
   double gyro_noise_density_rps_rthz = 0.005 * std::numbers::pi / 180.0;
   // Gyro bias random walk: 2e-3 °/s/√s (CONTROL.md §5, ⚠ assumption; the datasheet gives none).
@@ -87,6 +90,10 @@ class Mekf final : public AttitudeEstimator {
     config_.mag_calibration = calibration;
     heading_valid_ = false;
   }
+  // A new accelerometer calibration moves the gravity reference by up to its offset change (50 mg is
+  // 2.9°): the attitude variance is widened by that much so the tilt follows in a few updates instead
+  // of at the tilt loop's 0.15 rad/s. Allocation-free (RT loop).
+  void set_accel_correction(const AccelCorrection& correction);
 
  private:
   using Mat6 = Eigen::Matrix<double, 6, 6>;

@@ -1,0 +1,124 @@
+#pragma once
+// Accelerometer offset/scale calibration from a six-position procedure (issue 5 item 1):
+//   corrected = gain ⊙ (raw − offset)        (per chip axis; raw and corrected in m/s²)
+//
+// Why it matters: the MPU-9150's accelerometer zero-g offset is ±50 mg on X/Y and ±80 mg on Z, its
+// sensitivity ±3 % (PS-MPU-6000A §6.2). 50 mg is 2.9° of tilt, which the attitude filter cannot tell
+// from a crooked mount: left alone, it is the whole pointing error at float. The procedure: the payload
+// rests still in (at least) six orientations, each chip axis once up and once down; each pose is one
+// AccelPoseCapture (a few seconds, checked for stillness); fit_accel_calibration fits the six
+// parameters so every pose's corrected magnitude is the local gravity (Gauss-Newton), and says which
+// axis is not covered when the poses cannot separate that axis' offset from its gain. Six poses fit
+// exactly (six parameters): a seventh, off the axes, is what lets the residual catch a bad pose.
+// Not modelled: cross-axis sensitivity (datasheet ±2 %) and the offsets' temperature drift; a 9-parameter
+// fit would need more than six poses. Start-up / I/O-thread code, not real-time: it allocates.
+#include <cstdint>
+#include <numbers>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "drivers/common/samples.hpp"
+
+namespace pointing::estimate {
+
+inline constexpr double kStandardGravityMps2 = 9.80665;
+
+// What the attitude filter applies to every sample: fixed-size, copied into the RT loop without allocating.
+struct AccelCorrection {
+  Eigen::Vector3d offset_mps2 = Eigen::Vector3d::Zero();  // zero-g offset, chip axes
+  Eigen::Vector3d gain = Eigen::Vector3d::Ones();         // 1 / (1 + sensitivity error)
+
+  Eigen::Vector3d apply(const Eigen::Vector3d& raw_mps2) const { return gain.cwiseProduct(raw_mps2 - offset_mps2); }
+};
+
+struct AccelCalibration {
+  AccelCorrection correction;
+  // Provenance and score.
+  std::int64_t created_unix_s = 0;
+  std::uint32_t poses = 0;
+  double residual_rms_mg = 0.0;  // RMS over the poses of |corrected| − gravity
+  double gravity_mps2 = kStandardGravityMps2;
+  std::vector<Eigen::Vector3d> pose_means_mps2;  // the raw pose means it was fitted from (for a refit)
+  bool valid = false;
+
+  // Within the datasheet tolerances (offset ±50/±50/±80 mg, sensitivity ±3 %)?
+  bool within_datasheet() const;
+};
+
+// One still pose: the mean specific force over the capture window.
+struct AccelPose {
+  Eigen::Vector3d mean_mps2 = Eigen::Vector3d::Zero();
+  Eigen::Vector3d accel_sd_mps2 = Eigen::Vector3d::Zero();  // per-axis sample σ
+  Eigen::Vector3d gyro_sd_rps = Eigen::Vector3d::Zero();
+  std::uint32_t samples = 0;
+};
+
+struct AccelPoseLimits {
+  std::uint32_t window_samples = 800;  // 4 s at 200 Hz: mean noise 2.8 mg / √800 = 0.1 mg (0.006°)
+  // Stillness (the gyro's bias is unknown, so its spread, not its mean, is tested). Per-sample noise is
+  // 0.034 °/s gyro and 2.8 mg accel at DLPF 44 Hz, 6.8 mg at 260 Hz (CONTROL.md §5): a payload resting
+  // on a table passes by a wide margin; one held by hand, or still being turned, does not.
+  double max_gyro_sd_rps = 0.5 * std::numbers::pi / 180.0;
+  double max_accel_sd_mps2 = 0.020 * kStandardGravityMps2;
+  // The two half-window means must agree: a slow tilt (0.1° is 1.7 mg) passes a variance test but
+  // not this; the half-means' own noise is 2.8 mg / √400 = 0.14 mg.
+  double max_half_mean_change_mps2 = 0.002 * kStandardGravityMps2;
+  // |mean| within 15 % of 1 g: an uncalibrated chip reads up to 1.11 g at rest (80 mg + 3 %); a larger
+  // departure is not a resting payload (or not this sensor).
+  double max_norm_error = 0.15;
+};
+
+enum class PoseStatus : std::uint8_t { collecting, done, not_still };
+
+class AccelPoseCapture {
+ public:
+  explicit AccelPoseCapture(const AccelPoseLimits& limits = {});
+  // After done or not_still the capture latches; restart() begins a new one.
+  PoseStatus add(const ImuSample& sample);
+  PoseStatus status() const { return status_; }
+  std::optional<AccelPose> result() const { return result_; }
+  const std::string& failure() const { return failure_; }  // why not_still, naming the test
+  std::uint32_t samples() const { return n_; }
+  void restart();
+
+ private:
+  void finish();
+
+  AccelPoseLimits limits_;
+  PoseStatus status_ = PoseStatus::collecting;
+  std::uint32_t n_ = 0;
+  Eigen::Vector3d accel_sum_[2] = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};  // per half
+  Eigen::Vector3d accel_sq_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d gyro_sum_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d gyro_sq_ = Eigen::Vector3d::Zero();
+  std::optional<AccelPose> result_;
+  std::string failure_;
+};
+
+struct AccelFitInputs {
+  double gravity_mps2 = kStandardGravityMps2;  // local gravity; a uniform scale does not move the tilt
+  std::int64_t created_unix_s = 0;
+  // Each axis needs a pose with it at least this far up and one this far down (six-position: ±1 g).
+  double min_axis_coverage_g = 0.5;
+  // A fit whose pose magnitudes still disagree by more than this is refused: a pose moved or a capture
+  // mixed two orientations. The capture noise alone leaves ~0.1 mg, but the unmodelled cross-axis
+  // sensitivity (±2 %, PS-MPU-6000A §6.2) can leave several mg on off-axis poses of a real chip.
+  double max_residual_rms_mg = 10.0;
+};
+
+struct AccelFitResult {
+  std::optional<AccelCalibration> calibration;
+  std::string error;  // empty on success; else names the culprit (which axis, which pose, which test)
+};
+
+AccelFitResult fit_accel_calibration(const std::vector<Eigen::Vector3d>& pose_means_mps2,
+                                     const AccelFitInputs& inputs);
+
+// Text form (JSON) for the state directory; parse throws std::runtime_error naming the bad field.
+std::string serialise(const AccelCalibration& calibration);
+AccelCalibration parse_accel_calibration(const std::string& json_text);
+
+}  // namespace pointing::estimate

@@ -10,6 +10,7 @@
 #include <optional>
 #include <string>
 
+#include "daemon/app/accel_cal_pod.hpp"
 #include "daemon/app/mag_cal_pod.hpp"
 #include "daemon/app/sky_snapshot.hpp"
 #include "daemon/common/seqlock.hpp"
@@ -21,6 +22,7 @@ namespace pointing::app {
 struct CalibrationQueues {
   SpscQueue<MagCalPoint, 512> points;         // RT → I/O
   SpscQueue<MagCalibrationPod, 4> results;    // I/O → RT
+  SpscQueue<AccelCorrectionPod, 4> accel_results;  // I/O → RT (AccelCalibrationService)
 };
 
 class CalibrationService {

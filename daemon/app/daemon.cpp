@@ -41,12 +41,17 @@ Daemon::Daemon(config::DaemonConfig config)
       devices_(io_, config_.devices, *queues_),
       calibration_queues_(std::make_unique<CalibrationQueues>()),
       calibration_(io_, config_.daemon.state_dir, *calibration_queues_, sky_.published()),
+      accel_calibration_(config_.daemon.state_dir, calibration_queues_->accel_results, sky_.published()),
       rt_loop_(RtLoopSettings{config_.daemon.loop_rate_hz, config_.daemon.rt_priority, config_.daemon.rt_cpu}),
       status_server_(io_, status::StatusServerSettings{config_.daemon.socket_path, config_.daemon.socket_mode,
                                                        config_.daemon.max_clients, 4096,
                                                        config_.daemon.client_idle_timeout_s}) {
   // A calibration made before flight (and kept in the state directory) is the estimator's start.
   if (auto stored = calibration_.load_stored()) config_.estimate.ours.mag_calibration = *stored;
+  if (auto stored = accel_calibration_.load_stored()) {
+    config_.estimate.ours.accel_correction = stored->correction;
+    config_.estimate.paper.accel_correction = stored->correction;
+  }
   pipeline_ = std::make_unique<Pipeline>(*queues_, config_, &sky_.published(), &logger_, calibration_queues_.get());
 }
 
@@ -124,6 +129,7 @@ nlohmann::json Daemon::status_json() {
   j["faults"] = faults;
   j["devices"] = devices_.status();
   j["calibration_service"] = calibration_.status();
+  j["accel_calibration_service"] = accel_calibration_.status();
   {
     const auto ts = logger_.stats();
     j["telemetry"] = {{"dir", config_.telemetry.dir},          {"current_file", ts.current_file},
@@ -158,8 +164,22 @@ void Daemon::register_commands() {
     return push({OperatorCommandKind::resume});
   });
   status_server_.add_command("calibrate", [this, push](const nlohmann::json& r) {
-    const std::string what = r.value("sensor", std::string("magnetometer"));
-    if (what != "magnetometer") throw std::invalid_argument("calibrate: \"sensor\" must be \"magnetometer\"");
+    const auto sensor = r.find("sensor");
+    if (sensor != r.end() && !sensor->is_string()) {
+      throw std::invalid_argument("calibrate: \"sensor\" must be \"magnetometer\" or \"accelerometer\"");
+    }
+    const std::string what = sensor != r.end() ? sensor->get<std::string>() : "magnetometer";
+    if (what == "accelerometer") {
+      const auto step = r.find("step");
+      const std::string s = step != r.end() && step->is_string() ? step->get<std::string>() : "";
+      if (s == "capture") return accel_calibration_.capture();
+      if (s == "fit") return accel_calibration_.fit();
+      if (s == "reset") return accel_calibration_.reset();
+      throw std::invalid_argument("calibrate accelerometer: \"step\" must be \"capture\", \"fit\" or \"reset\"");
+    }
+    if (what != "magnetometer") {
+      throw std::invalid_argument("calibrate: \"sensor\" must be \"magnetometer\" or \"accelerometer\"");
+    }
     calibration_.begin();
     return push({OperatorCommandKind::calibrate_magnetometer});
   });
@@ -257,6 +277,7 @@ int Daemon::run() {
   sky_.start();
   calibration_.start();
   devices_.set_gps_listener([this](const GpsFix& fix) { sky_.on_gps_fix(fix); });
+  devices_.set_imu_listener([this](const ImuSample& s) { accel_calibration_.on_imu(s); });
   const auto device_problems = devices_.start();  // each already logged, naming device, bus, address
   if (auto r = status_server_.start(); !r) {
     spdlog::error("{}", r.error());

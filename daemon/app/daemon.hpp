@@ -8,6 +8,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
+#include "daemon/app/accel_calibration_service.hpp"
 #include "daemon/app/calibration_service.hpp"
 #include "daemon/app/devices.hpp"
 #include "daemon/app/pipeline.hpp"
@@ -47,6 +48,7 @@ class Daemon {
   Devices devices_;
   std::unique_ptr<CalibrationQueues> calibration_queues_;
   CalibrationService calibration_;
+  AccelCalibrationService accel_calibration_;
   std::unique_ptr<Pipeline> pipeline_;
   RtLoop rt_loop_;
   status::StatusServer status_server_;

@@ -183,6 +183,7 @@ void Devices::poll_i2c(std::int64_t now_ns) {
       auto s = mpu_->poll();
       if (!s) break;
       q_.imu.push(*s);
+      if (imu_listener_) imu_listener_(*s);
       if (mono_now_ns() < mpu_->next_poll_ns()) break;
     }
   }

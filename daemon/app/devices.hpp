@@ -53,6 +53,8 @@ class Devices {
   bool inhibited() const { return inhibited_; }
   // Called on the I/O thread for every GPS report (besides the push to the RT inbox).
   void set_gps_listener(std::function<void(const GpsFix&)> listener) { gps_listener_ = std::move(listener); }
+  // Called on the I/O thread for every IMU sample read (besides the push to the RT inbox).
+  void set_imu_listener(std::function<void(const ImuSample&)> listener) { imu_listener_ = std::move(listener); }
 
  private:
   void arm_tick();
@@ -101,6 +103,7 @@ class Devices {
 
   std::unique_ptr<drivers::gps::GpsSource> gps_;
   std::function<void(const GpsFix&)> gps_listener_;
+  std::function<void(const ImuSample&)> imu_listener_;
   std::unique_ptr<drivers::gpio::OutputLine> led_line_;
   std::unique_ptr<drivers::gpio::InputLine> inhibit_line_;
   bool inhibited_ = false;

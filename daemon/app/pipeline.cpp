@@ -186,6 +186,8 @@ std::int64_t Pipeline::tick(const TickInfo& info) noexcept {
       pending_command_.calibration_done = true;  // the spin ends either way
       mag_cal_requested_ = false;
     }
+    AccelCorrectionPod accel;
+    while (calibration_->accel_results.pop(accel)) estimator_->set_accel_correction(from_pod(accel));
   }
   drain_samples(utc_ns - info.t_wake_ns);
   if (bias_capture_active_ && info.t_wake_ns - snap_.start_mono_ns > kBiasCaptureGiveUpNs) {

@@ -26,7 +26,9 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: pointingctl [--socket PATH] status [--watch [SECONDS]]\n"
-    "       pointingctl [--socket PATH] stow | hold | resume | calibrate\n"
+    "       pointingctl [--socket PATH] stow | hold | resume | calibrate [magnetometer]\n"
+    "       pointingctl [--socket PATH] calibrate accelerometer capture | fit | reset   (six-position, on the "
+    "ground)\n"
     "       pointingctl [--socket PATH] target AZ_DEG EL_DEG\n"
     "       pointingctl [--socket PATH] raw JSON\n"
     "offline (no daemon needed):\n"
@@ -305,6 +307,12 @@ int main(int argc, char** argv) {
       }
     }
     return send_and_print(socket, {{"cmd", "status"}}, true);
+  }
+  if (verb == "calibrate" && args.size() >= 2) {
+    // calibrate magnetometer | calibrate accelerometer capture|fit|reset
+    nlohmann::json req{{"cmd", "calibrate"}, {"sensor", args[1]}};
+    if (args.size() >= 3) req["step"] = args[2];
+    return send_and_print(socket, req, false);
   }
   if (verb == "stow" || verb == "hold" || verb == "resume" || verb == "calibrate" || verb == "ping") {
     return send_and_print(socket, {{"cmd", verb}}, false);

@@ -5,6 +5,7 @@
 
 #include <Eigen/Geometry>
 
+#include "daemon/estimate/accel_calibration.hpp"
 #include "drivers/common/samples.hpp"
 
 namespace pointing::estimate {
@@ -58,6 +59,9 @@ class AttitudeEstimator {
   virtual MagUpdate update_mag(const MagSample& sample, double el_joint_rad) = 0;
   // Magnetic declination (true − magnetic heading), east positive, from the sky layer's WMM.
   virtual void set_declination_rad(double declination_rad) = 0;
+  // The six-position accelerometer calibration (a property of the sensor, so both estimators take it:
+  // the paper's own sensors were calibrated, its ref. Sreejith14). Allocation-free (RT loop).
+  virtual void set_accel_correction(const AccelCorrection& correction) = 0;
   virtual AttitudeEstimate estimate() const = 0;
 };
 

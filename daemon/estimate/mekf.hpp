@@ -93,7 +93,7 @@ class Mekf final : public AttitudeEstimator {
   // A new accelerometer calibration moves the gravity reference by up to its offset change (50 mg is
   // 2.9°): the attitude variance is widened by that much so the tilt follows in a few updates instead
   // of at the tilt loop's 0.15 rad/s. Allocation-free (RT loop).
-  void set_accel_correction(const AccelCorrection& correction);
+  void set_accel_correction(const AccelCorrection& correction) override;
 
  private:
   using Mat6 = Eigen::Matrix<double, 6, 6>;

@@ -23,7 +23,8 @@ double PaperEstimator::accel_elevation_rad(const Eigen::Vector3d& accel_elev_mps
 }
 
 ImuUpdate PaperEstimator::update_imu(const ImuSample& sample) {
-  const Eigen::Vector3d accel = config_.q_imu_chip_to_elev * to_eigen(sample.accel_mps2);
+  const Eigen::Vector3d accel =
+      config_.q_imu_chip_to_elev * config_.accel_correction.apply(to_eigen(sample.accel_mps2));
   const Eigen::Vector3d gyro = config_.q_imu_chip_to_elev * to_eigen(sample.gyro_rps);
   const double accel_el_deg = accel_elevation_rad(accel) * kRadToDeg;
   temp_c_ = sample.temp_c;

@@ -16,6 +16,7 @@ struct PaperEstimatorConfig {
   Eigen::Quaterniond q_imu_chip_to_elev = Eigen::Quaterniond::Identity();
   Eigen::Quaterniond q_mag_chip_to_az = Eigen::Quaterniond::Identity();
   double max_dt_s = 0.1;  // a longer gap restarts the integration instead of jumping
+  AccelCorrection accel_correction{};  // six-position calibration, chip axes
 };
 
 class PaperEstimator final : public AttitudeEstimator {
@@ -24,6 +25,7 @@ class PaperEstimator final : public AttitudeEstimator {
   ImuUpdate update_imu(const ImuSample& sample) override;
   MagUpdate update_mag(const MagSample& sample, double el_joint_rad) override;
   void set_declination_rad(double declination_rad) override { config_.declination_rad = declination_rad; }
+  void set_accel_correction(const AccelCorrection& correction) override { config_.accel_correction = correction; }
   AttitudeEstimate estimate() const override;
 
   // Elevation from the accelerometer alone (the paper's arctan, in this frame's axes): exposed for the

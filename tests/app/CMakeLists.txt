@@ -5,3 +5,7 @@ if(TARGET daemon_tests)
 endif()
 pointing_add_test(NAME rt_loop_tests SOURCES rt_loop_test.cpp LIBS pointing_app)
 pointing_add_benchmark(NAME app_bench SOURCES app_bench.cpp LIBS pointing_app)
+if(TARGET pointing_sensor_models)
+  pointing_add_test(NAME accel_calibration_service_tests SOURCES accel_calibration_service_test.cpp
+                    LIBS pointing_app pointing_sensor_models)
+endif()

@@ -8,6 +8,7 @@ namespace pointing::app {
 struct AccelCorrectionPod {
   double offset_mps2[3] = {0, 0, 0};
   double gain[3] = {1, 1, 1};
+  bool calibrated = false;
 };
 
 inline AccelCorrectionPod to_pod(const estimate::AccelCorrection& c) {
@@ -16,6 +17,7 @@ inline AccelCorrectionPod to_pod(const estimate::AccelCorrection& c) {
     p.offset_mps2[i] = c.offset_mps2[i];
     p.gain[i] = c.gain[i];
   }
+  p.calibrated = c.calibrated;
   return p;
 }
 
@@ -25,6 +27,7 @@ inline estimate::AccelCorrection from_pod(const AccelCorrectionPod& p) {
     c.offset_mps2[i] = p.offset_mps2[i];
     c.gain[i] = p.gain[i];
   }
+  c.calibrated = p.calibrated;
   return c;
 }
 

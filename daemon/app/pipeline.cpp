@@ -50,6 +50,7 @@ Pipeline::Pipeline(PipelineQueues& queues, const config::DaemonConfig& config,
   if (!paper_ && config.estimate.startup_gyro_capture) {
     estimate::GyroBiasCaptureConfig bc;
     bc.q_imu_chip_to_elev = q_imu_chip_to_elev_;
+    bc.accel_correction = config.estimate.ours.accel_correction;
     bias_capture_ = std::make_unique<estimate::GyroBiasCapture>(bc);
     bias_capture_active_ = true;
   }
@@ -128,6 +129,7 @@ void Pipeline::drain_samples(std::int64_t utc_offset_ns) noexcept {
   ImuSample imu;
   while (q_.imu.pop(imu)) {
     ++snap_.imu_samples;
+    if (have_az_state_) estimator_->set_gimbal_joints(az_state_.joint_rad, el_joint_est_rad_);
     estimator_->update_imu(imu);
     last_imu_ = imu;
     have_imu_ = true;

@@ -3,6 +3,7 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <numbers>
 
 #include "daemon/config/sections.hpp"
 
@@ -46,6 +47,12 @@ void read_module_sections(Section& root, DaemonConfig& c) {
     e.ours.accel_norm_gate = s.number("accel_norm_gate", e.ours.accel_norm_gate, 0.001, 0.5);
     e.ours.min_tilt_natural_freq_rps =
         s.number("min_tilt_natural_freq_rps", e.ours.min_tilt_natural_freq_rps, 0.001, 10.0);
+    // The flight train's length sets the pendulum notch's frequency, f0 = √(g/L)/2π (mekf.hpp); 0: off.
+    const double train_m = s.number("flight_train_length_m", 0.0, 0.0, 200.0);
+    if (train_m > 0.0 && train_m < 0.5) {
+      s.error("flight_train_length_m", "a flight train shorter than 0.5 m is not a pendulum to notch; 0 turns the notch off");
+    }
+    e.ours.swing_freq_hz = train_m > 0.0 ? std::sqrt(e.ours.gravity_mps2 / train_m) / (2.0 * std::numbers::pi) : 0.0;
     e.startup_gyro_capture = s.boolean("startup_gyro_capture", e.startup_gyro_capture);
     s.finish();
   }

@@ -153,6 +153,7 @@ AccelFitResult fit_accel_calibration(const std::vector<Eigen::Vector3d>& means, 
   AccelCalibration c;
   c.correction.offset_mps2 = x.head<3>();
   c.correction.gain = x.tail<3>();
+  c.correction.calibrated = true;
   c.gravity_mps2 = g;
   c.poses = static_cast<std::uint32_t>(means.size());
   c.created_unix_s = in.created_unix_s;
@@ -223,6 +224,7 @@ AccelCalibration parse_accel_calibration(const std::string& json_text) {
     AccelCalibration c;
     c.correction.offset_mps2 = vec3(j, "offset_mps2");
     c.correction.gain = vec3(j, "gain");
+    c.correction.calibrated = true;
     if (c.correction.gain.minCoeff() < 0.8 || c.correction.gain.maxCoeff() > 1.25 || c.correction.offset_mps2.cwiseAbs().maxCoeff() > kStandardGravityMps2) {
       throw std::runtime_error("accel calibration: offset or gain out of range (gain 0.8..1.25, |offset| ≤ 1 g)");
     }

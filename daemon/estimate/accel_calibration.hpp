@@ -25,11 +25,15 @@
 namespace pointing::estimate {
 
 inline constexpr double kStandardGravityMps2 = 9.80665;
+// How far |a| of a resting, *uncalibrated* chip may be from 1 g: 80 mg zero-g + 3 % sensitivity
+// (PS-MPU-6000A §6.2). Gates on |a| widen by this until a calibration is loaded.
+inline constexpr double kUncalibratedAccelNormError = 0.11;
 
 // What the attitude filter applies to every sample: fixed-size, copied into the RT loop without allocating.
 struct AccelCorrection {
   Eigen::Vector3d offset_mps2 = Eigen::Vector3d::Zero();  // zero-g offset, chip axes
   Eigen::Vector3d gain = Eigen::Vector3d::Ones();         // 1 / (1 + sensitivity error)
+  bool calibrated = false;                                // false: identity, the chip as it comes
 
   Eigen::Vector3d apply(const Eigen::Vector3d& raw_mps2) const { return gain.cwiseProduct(raw_mps2 - offset_mps2); }
 };

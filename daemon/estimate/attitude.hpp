@@ -62,6 +62,8 @@ class AttitudeEstimator {
   // The six-position accelerometer calibration (a property of the sensor, so both estimators take it:
   // the paper's own sensors were calibrated, its ref. Sreejith14). Allocation-free (RT loop).
   virtual void set_accel_correction(const AccelCorrection& correction) = 0;
+  // The gimbal joints now, for an estimator that models the payload (base) frame; the paper's ignores them.
+  virtual void set_gimbal_joints(double /*az_joint_rad*/, double /*el_joint_rad*/) {}
   virtual AttitudeEstimate estimate() const = 0;
 };
 

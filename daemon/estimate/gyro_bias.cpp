@@ -45,7 +45,7 @@ CaptureStatus GyroBiasCapture::add_imu(const ImuSample& sample) {
   }
   const Eigen::Vector3d gyro = config_.q_imu_chip_to_elev * to_eigen(sample.gyro_rps);
   const Eigen::Vector3d accel_g =
-      config_.q_imu_chip_to_elev * to_eigen(sample.accel_mps2) / config_.gravity_mps2;
+      config_.q_imu_chip_to_elev * config_.accel_correction.apply(to_eigen(sample.accel_mps2)) / config_.gravity_mps2;
   if (n_ == 0) {
     gyro_ref_ = gyro;
     accel_ref_ = accel_g;
@@ -81,7 +81,8 @@ CaptureStatus GyroBiasCapture::add_imu(const ImuSample& sample) {
     last_failure_ = "gyro variance above datasheet noise";
   } else if (accel_var.maxCoeff() > accel_limit * accel_limit) {
     last_failure_ = "accel variance above datasheet noise";
-  } else if (std::abs((accel_half0 + accel_half1).norm() / 2.0 - 1.0) > config_.accel_norm_tol) {
+  } else if (std::abs((accel_half0 + accel_half1).norm() / 2.0 - 1.0) >
+             config_.accel_norm_tol + (config_.accel_correction.calibrated ? 0.0 : kUncalibratedAccelNormError)) {
     last_failure_ = "|a| not 1 g";
   } else if ((accel_half1 - accel_half0).norm() > accel_shift_limit) {
     last_failure_ = "accel direction moved";

@@ -16,6 +16,7 @@
 
 #include <Eigen/Dense>
 
+#include "daemon/estimate/accel_calibration.hpp"
 #include "drivers/common/samples.hpp"
 
 namespace pointing::estimate {
@@ -30,7 +31,8 @@ struct GyroBiasCaptureConfig {
   double gyro_sigma_rps = 0.005 * 6.83 * std::numbers::pi / 180.0;
   double accel_sigma_g = 400e-6 * 6.99;
   double sd_factor = 1.5;  // a sample σ of 1000 samples scatters by 1/√2000 = 2.2 %: 1.5× is strict
-  double accel_norm_tol = 0.02;
+  double accel_norm_tol = 0.02;  // of the calibrated accelerometer; + kUncalibratedAccelNormError without
+  AccelCorrection accel_correction{};  // the six-position calibration, if the state directory has one
   double gravity_mps2 = 9.80665;
   double mag_noise_ut = 0.2;  // HMC5883L 2 mG (datasheet features)
   // ZRO bound ±20 °/s (PS-MPU-6000A §6.1): a larger mean is a fault, not a bias.

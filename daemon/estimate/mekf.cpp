@@ -75,6 +75,15 @@ void Mekf::set_accel_correction(const AccelCorrection& correction) {
   config_.accel_correction = correction;
   if (initialised_) {
     p_.block<3, 3>(0, 0) += Eigen::Matrix3d::Identity() * shift_rad * shift_rad;
+    // The bias states were learned against the old gravity reference: a payload turned through poses
+    // (the six-position procedure itself) saw its offset as a moving tilt, which the bias states
+    // partly absorbed. Widen them by the rate that tilt error could have implied at the tilt loop's
+    // floor, so they re-converge at the loop's pace, not the random walk's.
+    const double bias_sigma = shift_rad * config_.min_tilt_natural_freq_rps;
+    p_.block<3, 3>(3, 3) += Eigen::Matrix3d::Identity() * bias_sigma * bias_sigma;
+    // The innovation power averaged so far measured the old reference's errors, not sway: start over.
+    innovation_power_ = r_accel_noise_;
+    accel_updates_ = 0;
   }
 }
 
@@ -84,8 +93,11 @@ ImuUpdate Mekf::update_imu(const ImuSample& sample) {
   const Eigen::Vector3d gyro = config_.q_imu_chip_to_elev * to_eigen(sample.gyro_rps);
   temp_c_ = sample.temp_c;
   const double accel_norm = accel.norm();
-  const bool accel_ok =
-      accel_norm > 0.0 && std::abs(accel_norm / config_.gravity_mps2 - 1.0) <= config_.accel_norm_gate;
+  // An uncalibrated chip reads up to 11 % off 1 g at rest: its gate is that much wider (or the filter
+  // would never see gravity before the six-position calibration).
+  const double gate =
+      config_.accel_norm_gate + (config_.accel_correction.calibrated ? 0.0 : kUncalibratedAccelNormError);
+  const bool accel_ok = accel_norm > 0.0 && std::abs(accel_norm / config_.gravity_mps2 - 1.0) <= gate;
 
   if (!initialised_) {
     last_t_ns_ = sample.t_mono_ns;
@@ -132,7 +144,27 @@ ImuUpdate Mekf::update_imu(const ImuSample& sample) {
   }
   const Eigen::Vector3d up_meas = accel / accel_norm;
   const Eigen::Vector3d up_pred = q_.conjugate() * Eigen::Vector3d(0.0, 0.0, -1.0);
-  const Eigen::Vector3d residual = up_meas - up_pred;
+  Eigen::Vector3d residual = up_meas - up_pred;
+  if (config_.swing_freq_hz > 0.0) {
+    // Pendulum notch (header): band-pass the residual in the payload frame, take that part out.
+    // Semi-implicit Euler: ω0·dt = 0.006 at 200 Hz, so the band-pass's peak stays within 0.1 % of 1.
+    const Eigen::Matrix3d r_elev_to_base =
+        (rot_z(az_joint_rad_) * rot_y(el_joint_rad_)).toRotationMatrix();
+    const double w0 = 2.0 * std::numbers::pi * config_.swing_freq_hz;
+    const double two_zeta_w0 = 2.0 * config_.swing_notch_damping * w0;
+    const Eigen::Vector3d u = r_elev_to_base * residual;
+    swing_v_ += dt_s * (u - two_zeta_w0 * swing_v_ - w0 * w0 * swing_x_);
+    swing_x_ += dt_s * swing_v_;
+    const Eigen::Vector3d band = two_zeta_w0 * swing_v_;
+    // Only as much as is swing: accelerometer noise alone puts r·dt·ζ_b·ω0 per axis (two axes ⟂ up)
+    // through the band-pass; a still payload then keeps its full accelerometer (no gyro-only band).
+    const double alpha_band = std::min(1.0, std::max(dt_s / config_.accel_disturbance_avg_s,
+                                                     1.0 / static_cast<double>(accel_updates_ + 1)));
+    band_power_ += alpha_band * (band.squaredNorm() - band_power_);
+    const double noise_band_power = 2.0 * r_accel_noise_ * dt_s * 0.5 * two_zeta_w0;
+    swing_weight_ = band_power_ > 0.0 ? std::clamp(1.0 - 2.0 * noise_band_power / band_power_, 0.0, 1.0) : 0.0;
+    residual -= r_elev_to_base.transpose() * (swing_weight_ * band);
+  }
   Eigen::Matrix<double, 3, 6> h = Eigen::Matrix<double, 3, 6>::Zero();
   h.block<3, 3>(0, 0) = skew(up_pred);  // up_true ≈ up_pred + up_pred × δθ
 

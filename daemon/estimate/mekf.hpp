@@ -11,6 +11,14 @@
 //   accelerometer sees the string, so the sway raises R and the crossover falls well below the 0.2 Hz
 //   pendulum (CONTROL.md §5, "KF, R = accel noise + sway variance ×30" at 100 Hz ⇒ τ_c = 0.15 s),
 //   capped so the tilt loop keeps a natural frequency of at least 0.15 rad/s (bias drift).
+// - Pendulum notch (swing_freq_hz > 0): the string's swing is a lightly damped mode at the flight
+//   train's f0 = √(g/L)/2π (CONTROL.md §4: 0.2 Hz, ζ 0.05), locked to the payload's axes. The part of
+//   the accelerometer's residual that lies in a band around f0, in the payload (base) frame, is taken
+//   out before the update: residual' = residual − B(residual), B = 2ζ_b·ω0·s / (s² + 2ζ_b·ω0·s + ω0²).
+//   In a 1-axis linear model the swing then reaches the estimate through L·(1 − B)/(1 − L·B) instead of
+//   the accelerometer path L: zero at f0, unchanged far from it; true tilt (seen by gyro and
+//   accelerometer alike) still passes exactly. The base frame needs the gimbal joints
+//   (set_gimbal_joints): the swing is about the payload's pitch and roll, which the azimuth joint turns.
 // - Magnetometer (on the azimuth frame): calibrated, rotated into the elevation frame with the
 //   elevation joint angle, tilt-compensated by the full estimated attitude, a heading-only update
 //   against the caller's WMM declination, with field-strength and innovation gates.
@@ -56,6 +64,12 @@ struct MekfConfig {
   // best (0.195° against 0.36° at 0.05 and 0.29° at 0.2 rad/s); on this filter a sweep of the sway
   // scenario (seed 1, with the 0.001 °/s² bias ramp) gave 0.525/0.223/0.204° at 0.07/0.10/0.15 rad/s.
   double min_tilt_natural_freq_rps = 0.15;
+  // Pendulum notch (header comment): the flight train's swing frequency, 0 = off. The payload team
+  // knows its train length L (f0 = √(g/L)/2π; CONTROL.md §4: 5–8 m → 0.18–0.22 Hz).
+  double swing_freq_hz = 0.0;
+  // Notch width: ζ_b 0.3 halves the swing's leak 12 % off f0 (a 5 m or 8 m train flown as 6.2 m)
+  // while leaving the rocking at 0.8 Hz (which the accelerometer sees as real tilt) nearly alone.
+  double swing_notch_damping = 0.3;
   // Magnetometer per-axis noise: HMC5883L 2 mG = 0.2 µT (datasheet features; CONTROL.md §5).
   double mag_noise_ut = 0.2;
   double mag_field_gate = 0.15;  // reject |B| more than 15 % from the expected field
@@ -92,8 +106,15 @@ class Mekf final : public AttitudeEstimator {
   }
   // A new accelerometer calibration moves the gravity reference by up to its offset change (50 mg is
   // 2.9°): the attitude variance is widened by that much so the tilt follows in a few updates instead
-  // of at the tilt loop's 0.15 rad/s. Allocation-free (RT loop).
+  // of at the tilt loop's 0.15 rad/s; the bias variance and the adaptive R's innovation average are
+  // reset likewise (mekf.cpp says why). Allocation-free (RT loop).
   void set_accel_correction(const AccelCorrection& correction) override;
+  // The gimbal joints now (azimuth from the MX-28 encoder, elevation as commanded): they turn the
+  // elevation frame into the payload's, where the pendulum notch works. Unset: both 0.
+  void set_gimbal_joints(double az_joint_rad, double el_joint_rad) override {
+    az_joint_rad_ = az_joint_rad;
+    el_joint_rad_ = el_joint_rad;
+  }
 
  private:
   using Mat6 = Eigen::Matrix<double, 6, 6>;
@@ -118,6 +139,13 @@ class Mekf final : public AttitudeEstimator {
   std::uint32_t accel_rejected_count_ = 0;
   std::uint32_t mag_rejected_count_ = 0;
   int mag_consecutive_rejects_ = 0;
+  double az_joint_rad_ = 0.0;
+  double el_joint_rad_ = 0.0;
+  // Pendulum notch's band-pass state (payload frame): ẍ + 2ζω0ẋ + ω0²x = residual, output 2ζω0ẋ.
+  Eigen::Vector3d swing_x_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d swing_v_ = Eigen::Vector3d::Zero();
+  double band_power_ = 0.0;    // slow average of |band-pass output|²
+  double swing_weight_ = 0.0;  // the fraction of the band taken out (0 when it is only noise)
 };
 
 }  // namespace pointing::estimate

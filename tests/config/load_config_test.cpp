@@ -76,6 +76,22 @@ TEST(LoadConfig, CalmPositionGainsComeAsASetOnProtocolTwoAndSetTheirLead) {
 }
 
 // The shipped configs must always validate (they are what the Pi and the bench run).
+TEST(LoadConfig, FlightTrainLengthSetsThePendulumNotch) {
+  testing::TempFile none("");
+  auto off = load_config(none.path());
+  ASSERT_TRUE(off) << off.error();
+  EXPECT_DOUBLE_EQ(off->estimate.ours.swing_freq_hz, 0.0);  // no train given: the notch is off
+  testing::TempFile train("[estimate]\nflight_train_length_m = 6.21\n");
+  auto on = load_config(train.path());
+  ASSERT_TRUE(on) << on.error();
+  EXPECT_NEAR(on->estimate.ours.swing_freq_hz, 0.2, 0.001);  // f0 = √(g/L)/2π (CONTROL.md §4)
+  testing::TempFile stub("[estimate]\nflight_train_length_m = 0.2\n");
+  auto bad = load_config(stub.path());
+  ASSERT_FALSE(bad);
+  EXPECT_THAT(bad.error(), HasSubstr("estimate.flight_train_length_m"));
+  EXPECT_THAT(bad.error(), HasSubstr("not a pendulum"));
+}
+
 TEST(LoadConfig, ShippedConfigsAreValid) {
   const char* src = std::getenv("POINTING_SOURCE_DIR");
   ASSERT_NE(src, nullptr);

@@ -129,6 +129,7 @@ ElevationComparison compare_elevation(const ComparisonSetup& setup, std::uint64_
   Scenario scenario(setup.scenario, seed);
   estimate::MekfConfig ours_config;
   ours_config.accel_dlpf_hz = setup.scenario.imu.accel_dlpf_hz;
+  ours_config.swing_freq_hz = setup.ours_swing_freq_hz;
   estimate::Mekf ours(ours_config);
   ours.set_declination_rad(scenario.declination_rad());
   estimate::PaperEstimator paper;
@@ -146,6 +147,7 @@ ElevationComparison compare_elevation(const ComparisonSetup& setup, std::uint64_
   ScenarioStep last;
   for (std::int64_t i = 0; i < total; ++i) {
     ScenarioStep s = scenario.next();
+    ours.set_gimbal_joints(s.az_joint_rad, s.el_joint_rad);
     ours.update_imu(s.imu);
     paper.update_imu(s.imu);
     if (s.mag) {

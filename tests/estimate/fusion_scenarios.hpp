@@ -91,6 +91,9 @@ struct ComparisonSetup {
   ScenarioConfig scenario{};
   double warmup_s = 30.0;
   double scored_s = 60.0;
+  // The flight train's pendulum frequency our filter is configured with (MekfConfig::swing_freq_hz;
+  // 0 = notch off). CONTROL.md §4's pendulum is 0.2 Hz; a wrong train length is a different value here.
+  double ours_swing_freq_hz = 0.2;
 };
 
 ElevationComparison compare_elevation(const ComparisonSetup& setup, std::uint64_t seed);

@@ -2,6 +2,8 @@
 // checked": static ≤ ½, sway ≤ 0.3× the paper's Kalman, on seeds the tests draw freshly).
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "tests/estimate/fusion_scenarios.hpp"
 #include "tests/estimate/test_seed.hpp"
 
@@ -41,6 +43,32 @@ TEST(Fusion, TurbulentSwayBeatsPaperKalmanByPointThree) {
   // The TKJ crossover (0.8 Hz at 200 Hz) lies above the 0.2 Hz pendulum: no better than the accel.
   EXPECT_GT(r.paper_kalman_deg, 0.8 * r.accel_only_deg);
   EXPECT_LE(r.ours_deg, 0.3 * r.paper_kalman_deg);
+}
+
+// EST-16: the pendulum notch. On the same sway it takes the 0.2 Hz swing out (with the flight train's
+// length known, and with an 8 m train flown as 6.2 m), and on a still payload it stays out of the way.
+TEST(Fusion, PendulumNotchTakesTheSwingOutAndLeavesAStillPayloadAlone) {
+  const std::uint64_t seed = fresh_seed("notch");
+  ComparisonSetup sway = sway_setup();
+  sway.scored_s = 240.0;
+  ComparisonSetup sway_off = sway;
+  sway_off.ours_swing_freq_hz = 0.0;
+  ComparisonSetup sway_8m = sway;
+  sway_8m.ours_swing_freq_hz = std::sqrt(9.80665 / 8.0) / (2.0 * 3.14159265358979323846);  // 0.176 Hz
+  const double with_notch = compare_elevation(sway, seed).ours_deg;
+  const double without = compare_elevation(sway_off, seed).ours_deg;
+  const double wrong_train = compare_elevation(sway_8m, seed).ours_deg;
+  std::cout << "sway: notch " << with_notch << " (8 m train " << wrong_train << ") without " << without << " deg\n";
+  // Over seeds: 0.69–0.88 of the error without the notch, 0.72–0.90 with the 8 m train.
+  EXPECT_LT(with_notch, 0.95 * without);
+  EXPECT_LT(wrong_train, 0.97 * without);
+
+  ComparisonSetup still = static_setup();
+  ComparisonSetup still_off = still;
+  still_off.ours_swing_freq_hz = 0.0;
+  const double still_notch = compare_elevation(still, seed).ours_deg;
+  const double still_without = compare_elevation(still_off, seed).ours_deg;
+  EXPECT_NEAR(still_notch, still_without, 0.03 * still_without);
 }
 
 }  // namespace

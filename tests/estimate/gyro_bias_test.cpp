@@ -41,6 +41,22 @@ TEST(GyroBiasCapture, StillPayloadGivesBias) {
   EXPECT_NEAR(v->temp_c, 25.0, 1e-9);
 }
 
+TEST(GyroBiasCapture, AnUntrimmedAccelerometerDoesNotStopTheCapture) {
+  // The first power-on comes before the six-position calibration: the chip reads |a| = 1.10 g at rest
+  // (80 mg, 3 %). The |a| test then allows for it; with a calibration loaded it is strict again.
+  ScenarioConfig c;
+  c.el_joint_deg = 0.0;  // chip z along gravity, where the 80 mg sits
+  c.imu.accel_offset_mg = Eigen::Vector3d(0.0, 0.0, -75.0);
+  c.imu.accel_scale_error = Eigen::Vector3d(0.0, 0.0, 0.025);
+  estimate::GyroBiasCapture raw;
+  EXPECT_EQ(run_capture(c, fresh_seed("untrimmed capture"), raw), estimate::CaptureStatus::done) << raw.last_failure();
+  estimate::GyroBiasCaptureConfig strict;
+  strict.accel_correction.calibrated = true;  // identity, but claimed calibrated: 1.10 g is then wrong
+  estimate::GyroBiasCapture calibrated(strict);
+  EXPECT_EQ(run_capture(c, 5, calibrated), estimate::CaptureStatus::not_still);
+  EXPECT_STREQ(calibrated.last_failure(), "|a| not 1 g");
+}
+
 TEST(GyroBiasCapture, SwingingPayloadIsNotStill) {
   ScenarioConfig c;
   c.motion = Motion::turbulent;

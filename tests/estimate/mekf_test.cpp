@@ -181,6 +181,17 @@ TEST(Mekf, RejectsAccelerometerAwayFromOneG) {
   MagSample m;
   m.overflow = true;
   EXPECT_EQ(f.update_mag(m, 0.0), estimate::MagUpdate::overflow);
+
+  // An uncalibrated chip reads up to 1.11 g at rest (80 mg + 3 %): its gate is that much wider, and
+  // narrows to ±5 % once a six-position calibration is loaded.
+  s.t_mono_ns = 15'000'000;
+  s.accel_mps2 = {0.0, 0.0, -1.08 * 9.80665};
+  EXPECT_EQ(f.update_imu(s), estimate::ImuUpdate::ok);
+  estimate::AccelCorrection calibrated;
+  calibrated.calibrated = true;
+  f.set_accel_correction(calibrated);
+  s.t_mono_ns = 20'000'000;
+  EXPECT_EQ(f.update_imu(s), estimate::ImuUpdate::accel_rejected);
 }
 
 TEST(Mekf, MountingRotationAndElevationJointAreApplied) {

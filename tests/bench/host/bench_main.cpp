@@ -4,6 +4,7 @@
 // usage: pointing-bench [--scenario NAME[,NAME...]] [--duration S] [--seed N] [--out DIR]
 //                       [--sides ours,paper] [--daemon PATH] [--config FILE]... [--dxl-protocol 1|2]
 //                       [--no-plots] [--fault T:NAME]... [--no-calibration] [--calibration-timeout S]
+//                       [--no-accel-calibration]
 #include <sched.h>
 #include <unistd.h>
 
@@ -64,7 +65,7 @@ int usage() {
       "usage: pointing-bench [--scenario NAME[,NAME...]] [--duration S] [--seed N] [--out DIR]\n"
       "                      [--sides ours,paper] [--daemon PATH] [--config FILE]...\n"
       "                      [--dxl-protocol 1|2] [--no-plots] [--fault T:NAME]...\n"
-      "                      [--no-calibration] [--calibration-timeout S]\n"
+      "                      [--no-calibration] [--calibration-timeout S] [--no-accel-calibration]\n"
       "faults: imu_silent imu_back imu_brownout hmc_silent hmc_back dxl_silent dxl_back\n"
       "        dxl_power_cycle gps_hangup gps_back\n"
       "scenarios: ground ground-moon ground-sirius ground-jupiter float turbulent tethered acquire\n");
@@ -84,6 +85,7 @@ int main(int argc, char** argv) {
   int dxl_protocol = 2;
   bool plots = true;
   bool calibrate = true;
+  bool accel_calibrate = true;
   double calibration_timeout_s = 60.0;
   std::vector<std::pair<double, std::string>> faults;
   for (int i = 1; i < argc; ++i) {
@@ -113,6 +115,8 @@ int main(int argc, char** argv) {
         plots = false;
       else if (a == "--no-calibration")
         calibrate = false;
+      else if (a == "--no-accel-calibration")
+        accel_calibrate = false;
       else if (a == "--calibration-timeout")
         calibration_timeout_s = std::stod(value());
       else if (a == "--fault") {
@@ -139,6 +143,8 @@ int main(int argc, char** argv) {
     return 1;
   }
 
+  // This invocation's unit (its seed draws the chips' offsets): no ground calibration from another.
+  fs::remove_all(out / "unit");
   nlohmann::ordered_json all = nlohmann::ordered_json::array();
   std::string text;
   for (const std::string& name : scenarios) {
@@ -159,6 +165,8 @@ int main(int argc, char** argv) {
       so.config_files = configs;
       so.dxl_protocol = dxl_protocol;
       so.calibrate = calibrate;
+      so.accel_calibrate = accel_calibrate;
+      so.unit_dir = out / "unit";  // one unit per bench invocation (one seed): calibrated once
       so.calibration_timeout_s = calibration_timeout_s;
       std::fprintf(stderr, "pointing-bench: %s / %s: %.0f s in real time ...\n", name.c_str(), side.c_str(),
                    sc->duration_s);

@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 
 #include "daemon/common/mono_clock.hpp"
+#include "tests/bench/host/accel_procedure.hpp"
 #include "tests/bench/host/daemon_process.hpp"
 #include "tests/bench/host/device_host.hpp"
 #include "tests/bench/world/world.hpp"
@@ -28,7 +29,7 @@ constexpr double kMotionRampS = 5.0;
 // Beyond the socket wait: how long the start-up gyro capture (state "calibrating") may take.
 constexpr double kStartupCaptureWaitS = 20.0;
 
-enum class Phase { waiting_socket, calibrating, fading_in, window };
+enum class Phase { waiting_socket, accel_poses, calibrating, fading_in, window };
 
 void sleep_until(std::int64_t t_mono_ns) {
   const timespec ts = ns_to_timespec(t_mono_ns);
@@ -45,6 +46,14 @@ SideReport run_side(const SideOptions& o, const sky::WmmModel& wmm) {
   // A fresh payload every run: no magnetometer calibration left from an earlier run in this directory.
   fs::remove_all(o.out_dir / "state");
   fs::create_directories(o.out_dir / "state");
+  // The unit's accelerometer ground calibration, if an earlier side of this seed made it.
+  const fs::path unit_accel = o.unit_dir.empty() ? fs::path() : o.unit_dir / "accel_calibration.json";
+  bool accel_pending = o.accel_calibrate;
+  if (accel_pending && !unit_accel.empty() && fs::exists(unit_accel)) {
+    fs::copy_file(unit_accel, o.out_dir / "state" / "accel_calibration.json");
+    side.accel_calibration = "loaded: the unit's ground calibration (" + unit_accel.string() + ")";
+    accel_pending = false;
+  }
   const fs::path overlay = o.out_dir / "bench-side.toml";
   {
     std::ofstream f(overlay);
@@ -111,6 +120,7 @@ SideReport run_side(const SideOptions& o, const sky::WmmModel& wmm) {
   }
   // Pre-flight phase first (no daemon: straight to the window), then the measured window.
   Phase phase = daemon ? Phase::waiting_socket : Phase::window;
+  std::unique_ptr<AccelSixPosition> accel;
   double phase_start_s = 0.0;  // world time the current phase began
   double window_start_s = 0.0;
   double next_preflight_poll_s = 0.0;
@@ -164,7 +174,11 @@ SideReport run_side(const SideOptions& o, const sky::WmmModel& wmm) {
         const bool answered = reply.has_value();
         const bool settled =
             answered && state != "calibrating" && (state != "init" || tr.t_s > o.socket_wait_s);
-        if (settled && o.calibrate) {
+        if (settled && accel_pending) {
+          phase = Phase::accel_poses;
+          phase_start_s = tr.t_s;
+          accel = std::make_unique<AccelSixPosition>(world, sock.string());
+        } else if (settled && o.calibrate) {
           world.release_base(kMotionRampS);
           status_request(sock.string(), R"({"cmd":"calibrate"})", 500);
           phase = Phase::calibrating;
@@ -181,6 +195,18 @@ SideReport run_side(const SideOptions& o, const sky::WmmModel& wmm) {
           // The daemon's start-up gyro capture gives up after 15 s on its own; this is a backstop.
           side.note = fmt::format("the daemon was still in \"{}\" {:.0f} s after start", state, tr.t_s);
           start_window(tr.t_s);
+        }
+      } else if (phase == Phase::accel_poses) {
+        if (accel->poll(tr.t_s)) {
+          side.accel_calibration_s = tr.t_s - phase_start_s;
+          side.accel_calibration = "ran: " + accel->result();
+          if (accel->ok() && !unit_accel.empty()) {
+            fs::create_directories(o.unit_dir);
+            fs::copy_file(o.out_dir / "state" / "accel_calibration.json", unit_accel,
+                          fs::copy_options::overwrite_existing);
+          }
+          accel_pending = false;
+          phase = Phase::waiting_socket;  // on to the magnetometer calibration (or the fade-in)
         }
       } else if (phase == Phase::fading_in) {
         if (tr.t_s - phase_start_s >= kMotionRampS) start_window(tr.t_s);

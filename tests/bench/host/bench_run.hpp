@@ -27,6 +27,13 @@ struct SideOptions {
   // Pre-flight phase, outside duration_s: as the payload team would before launch, send
   // {"cmd":"calibrate"} and wait for the daemon's magnetometer calibration to finish (bounded).
   bool calibrate = true;
+  // The accelerometer's six-position ground calibration (tests/bench/host/accel_procedure.hpp). It
+  // belongs to the unit, not to a flight: the first side flown with a seed runs it through the daemon's
+  // socket and keeps the daemon's accel_calibration.json in unit_dir; later sides of that seed (the
+  // paper side, other scenarios) start with that file in their state directory, as a payload
+  // calibrated once on the ground would. Empty unit_dir: run it every time.
+  bool accel_calibrate = true;
+  std::filesystem::path unit_dir;
   double socket_wait_s = 10.0;          // for the status socket, and for the daemon to leave "init"
   double calibration_timeout_s = 60.0;  // a full turn at ~20 °/s is 18 s; 60 s bounds a stuck one
 };

@@ -60,7 +60,9 @@ nlohmann::ordered_json side_json(const SideReport& s) {
                                 {"faults", opt(s.faults)},
                                 {"calibration_s", opt(s.calibration_s)},
                                 {"calibration_ok", opt(s.calibration_ok)},
-                                {"calibration_result", opt(s.calibration_result)}};
+                                {"calibration_result", opt(s.calibration_result)},
+                                {"accel_calibration_s", opt(s.accel_calibration_s)},
+                                {"accel_calibration", opt(s.accel_calibration)}};
 }
 
 nlohmann::ordered_json run_json(const RunReport& run) {

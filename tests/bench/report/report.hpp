@@ -28,6 +28,10 @@ struct SideReport {
   std::optional<double> calibration_s;
   std::optional<bool> calibration_ok;
   std::optional<std::string> calibration_result;
+  // The accelerometer's six-position ground calibration: "ran" (through the socket, this side) or
+  // "loaded" (the unit's stored file), and the daemon's result text. Null when not done.
+  std::optional<double> accel_calibration_s;
+  std::optional<std::string> accel_calibration;
   std::string note;  // why a side is incomplete (daemon missing, crashed, ...)
 };
 

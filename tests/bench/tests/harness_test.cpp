@@ -14,6 +14,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "tests/bench/world/sensor_noise.hpp"
+#include "tests/models/disturbance/disturbance.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -50,7 +53,7 @@ TEST(BenchHarness, StandInDaemonEndToEnd) {
   const fs::path out = temp_out("standin");
   int status = 0;
   const std::string cmd = bin_dir() +
-                          "/pointing-bench --scenario tethered --duration 4 --seed 3 --no-plots --out " +
+                          "/pointing-bench --scenario tethered --duration 4 --seed 3 --no-plots --no-accel-calibration --out " +
                           out.string() + " --daemon " + bin_dir() + "/bench_standin_daemon 2>/dev/null";
   const std::string stdout_text = run(cmd, &status);
   ASSERT_EQ(status, 0) << stdout_text;
@@ -106,10 +109,22 @@ TEST(BenchEndToEnd, RealDaemonShortFloat) {
         << side << ": no loop timing from the status socket";
     EXPECT_FALSE(j[side]["accuracy_rms_deg"].is_null()) << side;
     EXPECT_FALSE(j[side]["calibration_s"].is_null()) << side << ": no pre-flight calibration phase";
+    // The unit's accelerometer is untrimmed (datasheet offsets): the first side calibrates it on the
+    // ground through the daemon's socket, the second starts from the stored result.
+    const std::string accel = j[side]["accel_calibration"].is_string() ? j[side]["accel_calibration"].get<std::string>() : "";
+    EXPECT_EQ(accel.rfind(std::string(side) == "ours" ? "ran: ok" : "loaded", 0), 0u) << side << ": " << accel;
     // At 30 km the receiver never fixes; the daemon must be flying on the time it held over from the
     // pre-flight fix, never on the machine's clock (a wrong sky).
     const auto st = nlohmann::json::parse(std::ifstream(out / side / "status.json"));
     EXPECT_NE(st["sky"]["utc_source"], "system_clock_fallback") << side;
+    // ... and it found the world's untrimmed chip (tests/bench/host/device_host.cpp draws it from the seed).
+    const auto& cal = st["accel_calibration_service"]["accelerometer"];
+    ASSERT_TRUE(cal.is_object()) << side << ": " << st["accel_calibration_service"].dump();
+    const auto chip = pointing::bench::bench_imu_config(pointing::disturbance::mix_seed(11, 20));
+    for (int i = 0; i < 3; ++i) {
+      EXPECT_NEAR(cal["offset_mg"][i].get<double>(), chip.accel_offset_mg[i], 1.0) << side << " axis " << i;
+      EXPECT_NEAR(cal["gain"][i].get<double>(), 1.0 / (1.0 + chip.accel_scale_error[i]), 1e-3) << side << " axis " << i;
+    }
     if (std::string(side) == "ours") {
       // The launch pad is still and the daemon holds the gimbal for its start-up gyro capture: it
       // must pass (it never did while the gimbal slewed at once and the held MX-28 hunted).

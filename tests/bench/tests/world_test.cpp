@@ -98,6 +98,43 @@ TEST(World, GyroMatchesAttitudeDerivative) {
   EXPECT_LT(std::sqrt(sum_err / sum_rate), 0.01);
 }
 
+// The ground pose for the six-position calibration: the payload turned onto its side, the gyro
+// consistent with the turn, gravity seen along the new "up", back on the pad afterwards.
+TEST(World, GroundPoseTurnsThePayloadConsistently) {
+  World w(scenario("float", 3), 3, wmm());
+  w.hold_base_still();
+  w.azimuth_servo().set_mode(models::Mx28Mode::torque_off);
+  for (int k = 0; k < 100; ++k) w.step();
+  const Eigen::Matrix3d r_start = w.truth().r_elev_to_ned;
+  // Put the chip's +y axis up: the pose that maps r_start's chip +y onto NED up.
+  const Eigen::Vector3d up_ned(0, 0, -1);
+  const Eigen::Matrix3d pose =
+      Eigen::Quaterniond::FromTwoVectors(r_start * Eigen::Vector3d::UnitY(), up_ned).toRotationMatrix();
+  w.pose_base(pose, 2.0);
+  Eigen::Matrix3d integrated = r_start;
+  double sum_err = 0.0, sum_rate = 0.0;
+  for (int k = 0; k < 2500; ++k) {
+    const Eigen::Matrix3d r0 = w.truth().r_elev_to_ned;
+    const Eigen::Vector3d w0 = w.inputs().rate_elev_rps;
+    w.step();
+    const Eigen::Vector3d mean = 0.5 * (w0 + w.inputs().rate_elev_rps);
+    const Eigen::AngleAxisd delta(r0.transpose() * w.truth().r_elev_to_ned);
+    sum_err += (delta.axis() * delta.angle() / w.dt_s() - mean).squaredNorm();
+    sum_rate += mean.squaredNorm();
+    if (mean.norm() > 0) integrated = integrated * Eigen::AngleAxisd(mean.norm() * w.dt_s(), mean.normalized()).toRotationMatrix();
+  }
+  EXPECT_TRUE(w.pose_settled());
+  EXPECT_LT(std::sqrt(sum_err / sum_rate), 0.01);
+  EXPECT_LT(Eigen::AngleAxisd(integrated.transpose() * w.truth().r_elev_to_ned).angle(), 1e-3);  // gyro integrates to the pose
+  // Gravity (specific force up, +9.81 along the axis pointing up) is now along chip +y.
+  EXPECT_NEAR(w.inputs().specific_force_elev_mps2.y(), 9.80665, 1e-6);
+  w.pose_base(Eigen::Matrix3d::Identity(), 2.0);
+  for (int k = 0; k < 2500; ++k) w.step();
+  EXPECT_LT((w.base_pose() - Eigen::Matrix3d::Identity()).norm(), 1e-12);
+  // (The torque-off MX-28's joint is dragged a few µrad by the turn's reaction.)
+  EXPECT_LT(Eigen::AngleAxisd(r_start.transpose() * w.truth().r_elev_to_ned).angle(), 1e-4);
+}
+
 // CONTROL.md §5: on a swinging train the accelerometer follows the string. The roll seen by the
 // accelerometer (base frame) equals the true roll minus the swing part, to well within the swing.
 TEST(World, AccelerometerFollowsTheString) {

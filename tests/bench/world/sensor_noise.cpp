@@ -13,6 +13,10 @@ sensors::ImuModelConfig bench_imu_config(std::uint64_t seed) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> zro(-1.0, 1.0);
   c.gyro_bias_dps = Eigen::Vector3d(zro(rng), zro(rng), zro(rng));
+  // Accelerometer zero-g offset ±50/±50/±80 mg and sensitivity ±3 % (PS-MPU-6000A §6.2), uniform: the
+  // untrimmed chip, which the daemon's six-position ground calibration has to correct.
+  c.accel_offset_mg = Eigen::Vector3d(50.0 * zro(rng), 50.0 * zro(rng), 80.0 * zro(rng));
+  c.accel_scale_error = Eigen::Vector3d(0.03 * zro(rng), 0.03 * zro(rng), 0.03 * zro(rng));
   return c;
 }
 
@@ -32,7 +36,9 @@ void ImuNoise::apply(std::int64_t t_ns, Vec3d& accel_mps2, Vec3d& gyro_rps) {
   }
   last_ns_ = t_ns;
   for (int i = 0; i < 3; ++i) {
-    accel_mps2[static_cast<std::size_t>(i)] += accel_sigma_mps2_ * normal_(rng_);
+    double& a = accel_mps2[static_cast<std::size_t>(i)];
+    a = a * (1.0 + config_.accel_scale_error[i]) + 1e-3 * config_.accel_offset_mg[i] * sensors::kStandardGravityMps2 +
+        accel_sigma_mps2_ * normal_(rng_);
     gyro_rps[static_cast<std::size_t>(i)] += bias_rps_(i) + gyro_sigma_rps_ * normal_(rng_);
   }
 }

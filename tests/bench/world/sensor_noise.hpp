@@ -19,7 +19,8 @@ namespace pointing::bench {
 class ImuNoise {
  public:
   ImuNoise(const sensors::ImuModelConfig& config, std::uint64_t seed);
-  // Adds white noise and the gyro bias (initial + random walk driven by the sample spacing).
+  // Applies the accel offset and scale error, adds white noise and the gyro bias (initial + random walk
+  // driven by the sample spacing).
   void apply(std::int64_t t_ns, Vec3d& accel_mps2, Vec3d& gyro_rps);
   double gyro_sigma_rps() const { return gyro_sigma_rps_; }
   double accel_sigma_mps2() const { return accel_sigma_mps2_; }
@@ -49,7 +50,8 @@ class MagNoise {
 };
 
 // The IMU configuration the bench flies: CONTROL.md §5 densities, DLPF 44/42 Hz, a gyro ZRO drawn
-// within ±1 °/s (⚠ a start-up-calibratable residual; the datasheet's ±20 °/s is the untrimmed bound).
+// within ±1 °/s (⚠ a start-up-calibratable residual; the datasheet's ±20 °/s is the untrimmed bound),
+// the accelerometer's zero-g offset and sensitivity error drawn within the datasheet bounds.
 sensors::ImuModelConfig bench_imu_config(std::uint64_t seed);
 
 }  // namespace pointing::bench

@@ -126,6 +126,21 @@ void World::update_target() {
   truth_.target_el_deg = target_el0_deg_ + target_el_rate_dps_ * dt;
 }
 
+void World::pose_base(const Eigen::Matrix3d& pose, double move_s) {
+  pose_from_ = base_pose();
+  const Eigen::AngleAxisd step(pose_from_.transpose() * pose);
+  pose_axis_ = step.axis();
+  pose_angle_rad_ = step.angle();
+  pose_start_s_ = truth_.t_s;
+  pose_end_s_ = truth_.t_s + std::max(move_s, dt_s_);
+}
+
+Eigen::Matrix3d World::base_pose() const {
+  const double t = std::clamp((truth_.t_s - pose_start_s_) / (pose_end_s_ - pose_start_s_), 0.0, 1.0);
+  const double u = pose_end_s_ > pose_start_s_ ? 0.5 * (1.0 - std::cos(kPi * t)) : 1.0;
+  return pose_from_ * Eigen::AngleAxisd(u * pose_angle_rad_, pose_axis_).toRotationMatrix();
+}
+
 void World::release_base(double ramp_s) {
   if (!base_held()) return;
   motion_gain_start_s_ = truth_.t_s;
@@ -182,11 +197,19 @@ void World::update_kinematics() {
   const double psi_dot = d.azimuth.rate_dps * kDegToRad;
   const double theta_dot = (d.elevation.rate_dps + hit_el_rate) * kDegToRad;
   const double phi_dot = (d.tilt.rate_dps + hit_tilt_rate) * kDegToRad;
-  const Eigen::Matrix3d r_base = rot_z(psi) * rot_y(theta) * rot_x(phi);
+  Eigen::Matrix3d r_base = rot_z(psi) * rot_y(theta) * rot_x(phi);
   // Body rates from Z-Y-X Euler rates (e.g. Titterton & Weston, Strapdown Inertial Navigation, §3.6).
-  const Eigen::Vector3d w_base(phi_dot - psi_dot * std::sin(theta),
-                               theta_dot * std::cos(phi) + psi_dot * std::sin(phi) * std::cos(theta),
-                               -theta_dot * std::sin(phi) + psi_dot * std::cos(phi) * std::cos(theta));
+  Eigen::Vector3d w_base(phi_dot - psi_dot * std::sin(theta),
+                         theta_dot * std::cos(phi) + psi_dot * std::sin(phi) * std::cos(theta),
+                         -theta_dot * std::sin(phi) + psi_dot * std::cos(phi) * std::cos(theta));
+  if (base_held()) {
+    // Ground pose P(t) on top: R = P·B, body rate = Bᵀ·ω_P + ω_B, with ω_P = u̇·θ·axis (P's own axes).
+    const double span_s = pose_end_s_ - pose_start_s_;
+    const double t = span_s > 0.0 ? (truth_.t_s - pose_start_s_) / span_s : 1.0;
+    const double u_dot = t > 0.0 && t < 1.0 ? 0.5 * kPi / span_s * std::sin(kPi * t) : 0.0;
+    w_base += r_base.transpose() * (u_dot * pose_angle_rad_ * pose_axis_);
+    r_base = base_pose() * r_base;
+  }
 
   const double az = mx28_.joint_rad();
   const double el = pwm_.joint_deg() * kDegToRad;

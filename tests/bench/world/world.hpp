@@ -91,6 +91,15 @@ class World {
   void release_base(double ramp_s);
   bool base_held() const { return motion_gain_start_s_ < 0.0; }
 
+  // Ground handling before launch (the accelerometer's six-position calibration): while the base is
+  // held, turn the whole payload to `pose` (a rotation applied on top of the held attitude, NED) over
+  // move_s with a raised-cosine profile about one fixed axis, so the gyro, the accelerometer and the
+  // magnetometers see one consistent rotation. pose_base(identity) puts it back on the pad. Ignored
+  // once the base is released (the pose must be identity by then).
+  void pose_base(const Eigen::Matrix3d& pose, double move_s);
+  bool pose_settled() const { return truth_.t_s >= pose_end_s_; }
+  Eigen::Matrix3d base_pose() const;  // the pose now
+
   // Pendulum length of the 0.2 Hz swing mode, L = g/(2π f0)² (CONTROL.md §4: 5–8 m flight train).
   static double swing_length_m();
 
@@ -118,6 +127,11 @@ class World {
   MotionGain motion_gain() const;
   double motion_gain_start_s_ = 0.0;  // < 0: held still; else the release time
   double motion_gain_ramp_s_ = 0.0;
+  Eigen::Matrix3d pose_from_ = Eigen::Matrix3d::Identity();  // pose_base(): P(t) = from·exp(u(t)·θ·axis)
+  Eigen::Vector3d pose_axis_ = Eigen::Vector3d::UnitZ();
+  double pose_angle_rad_ = 0.0;
+  double pose_start_s_ = 0.0;
+  double pose_end_s_ = 0.0;
   double az_mean_rate_rps_ = 0.0;  // joint rates averaged over the last step (what a gyro integrates)
   double el_mean_rate_dps_ = 0.0;
   std::mt19937_64 hit_rng_;

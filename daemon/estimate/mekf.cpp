@@ -75,12 +75,9 @@ void Mekf::set_accel_correction(const AccelCorrection& correction) {
   config_.accel_correction = correction;
   if (initialised_) {
     p_.block<3, 3>(0, 0) += Eigen::Matrix3d::Identity() * shift_rad * shift_rad;
-    // The bias states were learned against the old gravity reference: a payload turned through poses
-    // (the six-position procedure itself) saw its offset as a moving tilt, which the bias states
-    // partly absorbed. Widen them by the rate that tilt error could have implied at the tilt loop's
-    // floor, so they re-converge at the loop's pace, not the random walk's.
-    const double bias_sigma = shift_rad * config_.min_tilt_natural_freq_rps;
-    p_.block<3, 3>(3, 3) += Eigen::Matrix3d::Identity() * bias_sigma * bias_sigma;
+    // (The bias variance is left alone: widened by the tilt rate the old offsets implied, 0.6 °/s for
+    // 70 mg, the heading axis then re-converged on the magnetometer alone and wandered 0.4° on the
+    // bench for tens of seconds.)
     // The innovation power averaged so far measured the old reference's errors, not sway: start over.
     innovation_power_ = r_accel_noise_;
     accel_updates_ = 0;

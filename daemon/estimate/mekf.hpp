@@ -106,8 +106,8 @@ class Mekf final : public AttitudeEstimator {
   }
   // A new accelerometer calibration moves the gravity reference by up to its offset change (50 mg is
   // 2.9°): the attitude variance is widened by that much so the tilt follows in a few updates instead
-  // of at the tilt loop's 0.15 rad/s; the bias variance and the adaptive R's innovation average are
-  // reset likewise (mekf.cpp says why). Allocation-free (RT loop).
+  // of at the tilt loop's 0.15 rad/s, and the adaptive R's innovation average restarts (it measured
+  // the old reference's errors, not sway). Allocation-free (RT loop).
   void set_accel_correction(const AccelCorrection& correction) override;
   // The gimbal joints now (azimuth from the MX-28 encoder, elevation as commanded): they turn the
   // elevation frame into the payload's, where the pendulum notch works. Unset: both 0.

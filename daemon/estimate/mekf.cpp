@@ -75,9 +75,15 @@ void Mekf::set_accel_correction(const AccelCorrection& correction) {
   config_.accel_correction = correction;
   if (initialised_) {
     p_.block<3, 3>(0, 0) += Eigen::Matrix3d::Identity() * shift_rad * shift_rad;
-    // (The bias variance is left alone: widened by the tilt rate the old offsets implied, 0.6 °/s for
-    // 70 mg, the heading axis then re-converged on the magnetometer alone and wandered 0.4° on the
-    // bench for tens of seconds.)
+    // The bias states were learned against the old gravity reference: a payload turned through poses
+    // (the six-position procedure itself) saw its offsets as a moving tilt, which the bias states
+    // partly absorbed. Widen the tilt-axis components by the rate that error could imply at the tilt
+    // loop's floor, so the accelerometer re-converges them at the loop's pace. Not the component about
+    // the vertical: only the magnetometer observes it, and widened (first version) the heading
+    // wandered 0.4° on the bench for tens of seconds.
+    const double bias_sigma = shift_rad * config_.min_tilt_natural_freq_rps;
+    const Eigen::Vector3d down_body = q_.conjugate() * Eigen::Vector3d::UnitZ();
+    p_.block<3, 3>(3, 3) += (Eigen::Matrix3d::Identity() - down_body * down_body.transpose()) * bias_sigma * bias_sigma;
     // The innovation power averaged so far measured the old reference's errors, not sway: start over.
     innovation_power_ = r_accel_noise_;
     accel_updates_ = 0;

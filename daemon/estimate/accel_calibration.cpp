@@ -13,7 +13,8 @@ constexpr const char* kAxisNames[3] = {"x", "y", "z"};
 Eigen::Vector3d to_eigen(const Vec3d& v) { return {v[0], v[1], v[2]}; }
 
 // RMS over the poses of |gain ⊙ (m − offset)| − g, in mg.
-double residual_rms_mg(const std::vector<Eigen::Vector3d>& means, const AccelCorrection& correction, double g) {
+double residual_rms_mg(const std::vector<Eigen::Vector3d>& means, const AccelCorrection& correction,
+                       double g) {
   double sq = 0.0;
   for (const auto& m : means) {
     const double r = correction.apply(m).norm() - g;
@@ -77,12 +78,15 @@ void AccelPoseCapture::finish() {
   status_ = PoseStatus::not_still;
   if (gyro_sd.maxCoeff() > limits_.max_gyro_sd_rps) {
     std::snprintf(text, sizeof text, "not still: gyro spread %.2f deg/s (limit %.2f)",
-                  gyro_sd.maxCoeff() * 180.0 / std::numbers::pi, limits_.max_gyro_sd_rps * 180.0 / std::numbers::pi);
+                  gyro_sd.maxCoeff() * 180.0 / std::numbers::pi,
+                  limits_.max_gyro_sd_rps * 180.0 / std::numbers::pi);
   } else if (accel_sd.maxCoeff() > limits_.max_accel_sd_mps2) {
     std::snprintf(text, sizeof text, "not still: accel spread %.1f mg (limit %.1f)",
-                  accel_sd.maxCoeff() / kStandardGravityMps2 * 1e3, limits_.max_accel_sd_mps2 / kStandardGravityMps2 * 1e3);
+                  accel_sd.maxCoeff() / kStandardGravityMps2 * 1e3,
+                  limits_.max_accel_sd_mps2 / kStandardGravityMps2 * 1e3);
   } else if (change.norm() > limits_.max_half_mean_change_mps2) {
-    std::snprintf(text, sizeof text, "not still: the pose moved %.1f mg between the window's halves (limit %.1f)",
+    std::snprintf(text, sizeof text,
+                  "not still: the pose moved %.1f mg between the window's halves (limit %.1f)",
                   change.norm() / kStandardGravityMps2 * 1e3,
                   limits_.max_half_mean_change_mps2 / kStandardGravityMps2 * 1e3);
   } else if (std::abs(mean.norm() / kStandardGravityMps2 - 1.0) > limits_.max_norm_error) {
@@ -159,13 +163,15 @@ AccelFitResult fit_accel_calibration(const std::vector<Eigen::Vector3d>& means, 
   c.created_unix_s = in.created_unix_s;
   c.pose_means_mps2 = means;
   c.residual_rms_mg = residual_rms_mg(means, c.correction, g);
-  if (!c.correction.offset_mps2.allFinite() || !c.correction.gain.allFinite() || c.correction.gain.minCoeff() <= 0.0) {
+  if (!c.correction.offset_mps2.allFinite() || !c.correction.gain.allFinite() ||
+      c.correction.gain.minCoeff() <= 0.0) {
     out.error = "the fit diverged";
     return out;
   }
   // A real MPU-9150 is within ±80 mg and ±3 %; four times that is a wrong pose, not a sensor.
   for (int axis = 0; axis < 3; ++axis) {
-    if (std::abs(c.correction.offset_mps2[axis]) > 0.32 * kStandardGravityMps2 || std::abs(1.0 / c.correction.gain[axis] - 1.0) > 0.12) {
+    if (std::abs(c.correction.offset_mps2[axis]) > 0.32 * kStandardGravityMps2 ||
+        std::abs(1.0 / c.correction.gain[axis] - 1.0) > 0.12) {
       out.error = std::string("axis ") + kAxisNames[axis] + " fitted an implausible offset/scale (" +
                   std::to_string(c.correction.offset_mps2[axis] / kStandardGravityMps2 * 1e3) + " mg, gain " +
                   std::to_string(c.correction.gain[axis]) + "): a pose was captured wrongly";
@@ -197,12 +203,15 @@ AccelFitResult fit_accel_calibration(const std::vector<Eigen::Vector3d>& means, 
 std::string serialise(const AccelCalibration& c) {
   nlohmann::json j;
   j["format"] = kFormat;
-  j["offset_mps2"] = {c.correction.offset_mps2.x(), c.correction.offset_mps2.y(), c.correction.offset_mps2.z()};
+  j["offset_mps2"] = {c.correction.offset_mps2.x(), c.correction.offset_mps2.y(),
+                      c.correction.offset_mps2.z()};
   j["gain"] = {c.correction.gain.x(), c.correction.gain.y(), c.correction.gain.z()};
   nlohmann::json poses = nlohmann::json::array();
   for (const auto& m : c.pose_means_mps2) poses.push_back({m.x(), m.y(), m.z()});
-  j["provenance"] = {{"created_unix_s", c.created_unix_s}, {"poses", c.poses},
-                     {"residual_rms_mg", c.residual_rms_mg}, {"gravity_mps2", c.gravity_mps2},
+  j["provenance"] = {{"created_unix_s", c.created_unix_s},
+                     {"poses", c.poses},
+                     {"residual_rms_mg", c.residual_rms_mg},
+                     {"gravity_mps2", c.gravity_mps2},
                      {"pose_means_mps2", poses}};
   return j.dump(2);
 }
@@ -210,7 +219,8 @@ std::string serialise(const AccelCalibration& c) {
 namespace {
 Eigen::Vector3d vec3(const nlohmann::json& j, const char* name) {
   const auto& a = j.at(name);
-  if (!a.is_array() || a.size() != 3) throw std::runtime_error(std::string("accel calibration: ") + name + " needs 3 numbers");
+  if (!a.is_array() || a.size() != 3)
+    throw std::runtime_error(std::string("accel calibration: ") + name + " needs 3 numbers");
   Eigen::Vector3d v(a.at(0).get<double>(), a.at(1).get<double>(), a.at(2).get<double>());
   if (!v.allFinite()) throw std::runtime_error(std::string("accel calibration: ") + name + " is not finite");
   return v;
@@ -220,13 +230,16 @@ Eigen::Vector3d vec3(const nlohmann::json& j, const char* name) {
 AccelCalibration parse_accel_calibration(const std::string& json_text) {
   try {
     const nlohmann::json j = nlohmann::json::parse(json_text);
-    if (j.at("format").get<std::string>() != kFormat) throw std::runtime_error("accel calibration: unknown format");
+    if (j.at("format").get<std::string>() != kFormat)
+      throw std::runtime_error("accel calibration: unknown format");
     AccelCalibration c;
     c.correction.offset_mps2 = vec3(j, "offset_mps2");
     c.correction.gain = vec3(j, "gain");
     c.correction.calibrated = true;
-    if (c.correction.gain.minCoeff() < 0.8 || c.correction.gain.maxCoeff() > 1.25 || c.correction.offset_mps2.cwiseAbs().maxCoeff() > kStandardGravityMps2) {
-      throw std::runtime_error("accel calibration: offset or gain out of range (gain 0.8..1.25, |offset| ≤ 1 g)");
+    if (c.correction.gain.minCoeff() < 0.8 || c.correction.gain.maxCoeff() > 1.25 ||
+        c.correction.offset_mps2.cwiseAbs().maxCoeff() > kStandardGravityMps2) {
+      throw std::runtime_error(
+          "accel calibration: offset or gain out of range (gain 0.8..1.25, |offset| ≤ 1 g)");
     }
     const auto& p = j.at("provenance");
     c.created_unix_s = p.at("created_unix_s").get<std::int64_t>();

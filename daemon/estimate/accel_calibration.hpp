@@ -35,7 +35,9 @@ struct AccelCorrection {
   Eigen::Vector3d gain = Eigen::Vector3d::Ones();         // 1 / (1 + sensitivity error)
   bool calibrated = false;                                // false: identity, the chip as it comes
 
-  Eigen::Vector3d apply(const Eigen::Vector3d& raw_mps2) const { return gain.cwiseProduct(raw_mps2 - offset_mps2); }
+  Eigen::Vector3d apply(const Eigen::Vector3d& raw_mps2) const {
+    return gain.cwiseProduct(raw_mps2 - offset_mps2);
+  }
 };
 
 struct AccelCalibration {
@@ -62,10 +64,13 @@ struct AccelPose {
 
 struct AccelPoseLimits {
   std::uint32_t window_samples = 800;  // 4 s at 200 Hz: mean noise 2.8 mg / √800 = 0.1 mg (0.006°)
-  // Stillness (the gyro's bias is unknown, so its spread, not its mean, is tested). Per-sample noise is
-  // 0.034 °/s gyro and 2.8 mg accel at DLPF 44 Hz, 6.8 mg at 260 Hz (CONTROL.md §5): a payload resting
-  // on a table passes by a wide margin; one held by hand, or still being turned, does not.
-  double max_gyro_sd_rps = 0.5 * std::numbers::pi / 180.0;
+  // Stillness (the gyro's bias is unknown, so its spread, not its mean, is tested). Only |mean| enters
+  // the fit, and a small wobble about a fixed pose averages out of it, so the gyro limit is loose: it
+  // refuses a payload swung by hand, not a holding MX-28 hunting in its backlash (on the bench the
+  // hunting read 1.65 °/s of spread, refused by the first limit of 0.5 °/s). Per-sample noise is
+  // 0.034 °/s gyro and 2.8 mg accel at DLPF 44 Hz, 6.8 mg at 260 Hz (CONTROL.md §5). A pose still being
+  // turned is what biases the mean: the half-window test below catches it.
+  double max_gyro_sd_rps = 5.0 * std::numbers::pi / 180.0;
   double max_accel_sd_mps2 = 0.020 * kStandardGravityMps2;
   // The two half-window means must agree: a slow tilt (0.1° is 1.7 mg) passes a variance test but
   // not this; the half-means' own noise is 2.8 mg / √400 = 0.14 mg.

@@ -65,7 +65,7 @@ TEST(AccelCalibrationService, SixPosesThenFitStoresHandsOverAndReloads) {
   }
   // A hand-held attempt is refused and not kept.
   s.capture();
-  f.rest(s, {1, 1, 0}, 3.0);
+  f.rest(s, {1, 1, 0}, 15.0);
   EXPECT_NE(s.status()["last_result"].get<std::string>().find("refused: not still"), std::string::npos)
       << s.status().dump();
   EXPECT_EQ(s.status()["poses_g"].size(), 6u);
@@ -96,7 +96,8 @@ TEST(AccelCalibrationService, SixPosesThenFitStoresHandsOverAndReloads) {
 TEST(AccelCalibrationService, CorruptStoredFileIsRefusedAndResetDropsPoses) {
   Fixture f;
   fs::create_directories(f.dir);
-  std::ofstream(f.dir / "accel_calibration.json") << R"({"format":"pointingd-accel-calibration-1","gain":[1,1]})";
+  std::ofstream(f.dir / "accel_calibration.json")
+      << R"({"format":"pointingd-accel-calibration-1","gain":[1,1]})";
   AccelCalibrationService s(f.dir.string(), f.results, f.sky);
   EXPECT_FALSE(s.load_stored());
   EXPECT_TRUE(s.status()["accelerometer"].is_null());

@@ -26,7 +26,8 @@ estimate::AccelPose capture_pose(sensors::ImuModel& imu, std::int64_t& t_ns, con
   Eigen::Vector3d up = up_chip.normalized();
   while (capture.add(imu.sample(t_ns, up * kG, rate_rps, 25.0)) == estimate::PoseStatus::collecting) {
     t_ns += 5'000'000;  // 200 Hz
-    up = Eigen::AngleAxisd(rate_rps.norm() * 0.005, rate_rps.norm() > 0 ? rate_rps.normalized() : Eigen::Vector3d::UnitX())
+    up = Eigen::AngleAxisd(rate_rps.norm() * 0.005,
+                           rate_rps.norm() > 0 ? rate_rps.normalized() : Eigen::Vector3d::UnitX())
              .toRotationMatrix()
              .transpose() *
          up;
@@ -131,11 +132,12 @@ TEST(AccelCalibration, APoseThatDisagreesIsNamed) {
 TEST(AccelPoseCapture, RefusesAPayloadThatIsNotResting) {
   sensors::ImuModel imu({}, 11);
   std::int64_t t_ns = 0;
-  // Hand-held: the gyro sees a 1 Hz wobble of ±2 °/s.
+  // Swung by hand: the gyro sees a 1 Hz wobble of ±12 °/s.
   estimate::AccelPoseCapture wobble;
-  for (int i = 0; wobble.add(imu.sample(t_ns, Eigen::Vector3d(0, 0, -kG),
-                                        Eigen::Vector3d(2.0 * kDeg * std::sin(2 * std::numbers::pi * i * 0.005), 0, 0),
-                                        25.0)) == estimate::PoseStatus::collecting;
+  for (int i = 0;
+       wobble.add(imu.sample(t_ns, Eigen::Vector3d(0, 0, -kG),
+                             Eigen::Vector3d(12.0 * kDeg * std::sin(2 * std::numbers::pi * i * 0.005), 0, 0),
+                             25.0)) == estimate::PoseStatus::collecting;
        ++i) {
     t_ns += 5'000'000;
   }
@@ -145,7 +147,8 @@ TEST(AccelPoseCapture, RefusesAPayloadThatIsNotResting) {
   // Still being turned, slowly and steadily (0.1 °/s: the gyro's spread is only its noise).
   estimate::AccelPoseCapture tilting;
   Eigen::Vector3d up(0, 0, -1);
-  const Eigen::Matrix3d step = Eigen::AngleAxisd(0.1 * kDeg * 0.005, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  const Eigen::Matrix3d step =
+      Eigen::AngleAxisd(0.1 * kDeg * 0.005, Eigen::Vector3d::UnitX()).toRotationMatrix();
   while (tilting.add(imu.sample(t_ns, up * kG, Eigen::Vector3d(0.1 * kDeg, 0, 0), 25.0)) ==
          estimate::PoseStatus::collecting) {
     t_ns += 5'000'000;
@@ -190,7 +193,8 @@ TEST(AccelCalibration, TextFormRoundTripsWithItsProvenance) {
   EXPECT_DOUBLE_EQ(back.residual_rms_mg, c.residual_rms_mg);
 
   EXPECT_THROW(estimate::parse_accel_calibration("{"), std::runtime_error);
-  EXPECT_THROW(estimate::parse_accel_calibration(R"({"format":"pointingd-accel-calibration-1"})"), std::runtime_error);
+  EXPECT_THROW(estimate::parse_accel_calibration(R"({"format":"pointingd-accel-calibration-1"})"),
+               std::runtime_error);
   std::string wild = estimate::serialise(c);
   wild.replace(wild.find("\"gain\""), 6, "\"gain_\"");
   try {

@@ -18,8 +18,9 @@ constexpr int kAttemptsPerPose = 2;
 // Each chip axis up, then down (chip axes = elevation frame on the bench), each a few degrees off
 // square, as a payload resting on a table is.
 Eigen::Vector3d face_up_chip(int pose) {
-  static const Eigen::Vector3d kFaces[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
-  static const Eigen::Vector3d kOffSquare[6] = {{0, 0.03, -0.02}, {0, -0.02, 0.04}, {0.04, 0, 0.02},
+  static const Eigen::Vector3d kFaces[6] = {{1, 0, 0},  {-1, 0, 0}, {0, 1, 0},
+                                            {0, -1, 0}, {0, 0, 1},  {0, 0, -1}};
+  static const Eigen::Vector3d kOffSquare[6] = {{0, 0.03, -0.02},  {0, -0.02, 0.04}, {0.04, 0, 0.02},
                                                 {-0.03, 0, -0.03}, {0.02, -0.04, 0}, {0.03, 0.02, 0}};
   return (kFaces[pose] + kOffSquare[pose]).normalized();
 }
@@ -46,7 +47,8 @@ void AccelSixPosition::move_to_pose(double t_s) {
   // attitude B·J = Pᵀ·R_elev now, P = FromTwoVectors(B·J·up_chip, up_ned).
   const Eigen::Matrix3d unposed = world_.base_pose().transpose() * world_.truth().r_elev_to_ned;
   const Eigen::Matrix3d pose =
-      Eigen::Quaterniond::FromTwoVectors(unposed * face_up_chip(pose_), Eigen::Vector3d(0, 0, -1)).toRotationMatrix();
+      Eigen::Quaterniond::FromTwoVectors(unposed * face_up_chip(pose_), Eigen::Vector3d(0, 0, -1))
+          .toRotationMatrix();
   world_.pose_base(pose, kMoveS);
   step_ = Step::moving;
   step_start_s_ = t_s;

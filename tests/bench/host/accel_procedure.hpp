@@ -33,8 +33,8 @@ class AccelSixPosition {
   Step step_ = Step::hold;
   double started_s_ = -1.0;
   double step_start_s_ = 0.0;
-  int pose_ = 0;         // index into the six faces
-  int attempts_ = 0;     // captures tried for this pose
+  int pose_ = 0;      // index into the six faces
+  int attempts_ = 0;  // captures tried for this pose
   bool ok_ = false;
   std::string result_;
 };

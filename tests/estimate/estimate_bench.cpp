@@ -35,6 +35,21 @@ void BM_MekfImuStep(benchmark::State& state) {  // gyro predict + accel update
 }
 BENCHMARK(BM_MekfImuStep);
 
+void BM_MekfImuStepWithPendulumNotch(benchmark::State& state) {  // the bench's configuration (6.21 m train)
+  const auto steps = recorded_steps();
+  pointing::estimate::MekfConfig config;
+  config.swing_freq_hz = 0.2;
+  pointing::estimate::Mekf f(config);
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const auto& s = steps[i % steps.size()];
+    f.set_gimbal_joints(s.az_joint_rad, s.el_joint_rad);
+    benchmark::DoNotOptimize(f.update_imu(s.imu));
+    ++i;
+  }
+}
+BENCHMARK(BM_MekfImuStepWithPendulumNotch);
+
 void BM_MekfMagUpdate(benchmark::State& state) {
   const auto steps = recorded_steps();
   pointing::estimate::Mekf f;

@@ -3,13 +3,9 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
-#include <cerrno>
-#include <cstring>
-#include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <stdexcept>
 
+#include "daemon/app/state_file.hpp"
 #include "daemon/common/mono_clock.hpp"
 
 namespace pointing::app {
@@ -26,18 +22,16 @@ AccelCalibrationService::AccelCalibrationService(std::string state_dir,
 std::string AccelCalibrationService::path() const { return state_dir_ + "/accel_calibration.json"; }
 
 std::optional<estimate::AccelCalibration> AccelCalibrationService::load_stored() {
-  std::ifstream in(path());
-  if (!in) {
+  const auto text = read_state_file(path());
+  if (!text) {
     spdlog::warn(
         "no stored accelerometer calibration at {}: the zero-g offset (up to 80 mg, ~4.6 deg of tilt) "
         "is uncorrected until one is made (pointingctl calibrate accelerometer ...)",
         path());
     return std::nullopt;
   }
-  std::stringstream ss;
-  ss << in.rdbuf();
   try {
-    auto c = estimate::parse_accel_calibration(ss.str());
+    auto c = estimate::parse_accel_calibration(*text);
     spdlog::info("accelerometer calibration loaded from {} ({} poses, residual {:.2f} mg{})", path(), c.poses,
                  c.residual_rms_mg, c.within_datasheet() ? "" : ", OUTSIDE the datasheet tolerances");
     current_ = c;
@@ -114,17 +108,8 @@ nlohmann::json AccelCalibrationService::reset() {
 }
 
 void AccelCalibrationService::store(const estimate::AccelCalibration& c) {
-  std::error_code ec;
-  std::filesystem::create_directories(state_dir_, ec);
-  const std::string tmp = path() + ".tmp";
-  {
-    std::ofstream out(tmp);
-    out << estimate::serialise(c);
-    if (!out) spdlog::error("accelerometer calibration: cannot write {}", tmp);
-  }
-  // Write-then-rename so a power cut leaves the old calibration or the new one, never half.
-  if (std::rename(tmp.c_str(), path().c_str()) != 0) {
-    spdlog::error("accelerometer calibration: cannot store {}: {}", path(), std::strerror(errno));
+  if (const std::string err = store_state_file(state_dir_, path(), estimate::serialise(c)); !err.empty()) {
+    spdlog::error("accelerometer calibration: {}", err);
   }
 }
 

@@ -4,10 +4,8 @@
 #include <spdlog/spdlog.h>
 
 #include <chrono>
-#include <filesystem>
-#include <fstream>
-#include <sstream>
 
+#include "daemon/app/state_file.hpp"
 #include "daemon/common/mono_clock.hpp"
 
 namespace pointing::app {
@@ -19,16 +17,14 @@ CalibrationService::CalibrationService(boost::asio::io_context& io, std::string 
 std::string CalibrationService::path() const { return state_dir_ + "/mag_calibration.json"; }
 
 std::optional<estimate::MagCalibration> CalibrationService::load_stored() {
-  std::ifstream in(path());
-  if (!in) {
+  const auto text = read_state_file(path());
+  if (!text) {
     spdlog::info("no stored magnetometer calibration at {}: heading is uncorrected until one is made "
                  "(pointingctl calibrate)", path());
     return std::nullopt;
   }
-  std::stringstream ss;
-  ss << in.rdbuf();
   try {
-    auto c = estimate::parse_mag_calibration(ss.str());
+    auto c = estimate::parse_mag_calibration(*text);
     if (!c.valid) throw std::runtime_error("marked invalid");
     spdlog::info("magnetometer calibration loaded from {} ({} samples, residual {:.2f} uT)", path(), c.samples,
                  c.residual_rms_ut);
@@ -101,16 +97,8 @@ void CalibrationService::finish(std::optional<estimate::MagCalibration> result, 
     current_ = result;
     last_result_ = fmt::format("ok: {} samples, residual {:.2f} uT, field {:.1f} uT (WMM {:.1f})", result->samples,
                                result->residual_rms_ut, result->fitted_field_ut, result->wmm_field_ut);
-    std::error_code ec;
-    std::filesystem::create_directories(state_dir_, ec);
-    const std::string tmp = path() + ".tmp";
-    {
-      std::ofstream out(tmp);
-      out << estimate::serialise(*result);
-    }
-    // Write-then-rename so a power cut leaves the old calibration or the new one, never half.
-    if (std::rename(tmp.c_str(), path().c_str()) != 0) {
-      spdlog::error("magnetometer calibration: cannot store {}: {}", path(), std::strerror(errno));
+    if (const std::string err = store_state_file(state_dir_, path(), estimate::serialise(*result)); !err.empty()) {
+      spdlog::error("magnetometer calibration: {}", err);
     }
     spdlog::info("magnetometer calibration {}", last_result_);
   } else {

@@ -4,13 +4,14 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
+#include "daemon/estimate/frames.hpp"
+
 namespace pointing::estimate {
 namespace {
 
 constexpr const char* kFormat = "pointingd-accel-calibration-1";
 constexpr const char* kAxisNames[3] = {"x", "y", "z"};
 
-Eigen::Vector3d to_eigen(const Vec3d& v) { return {v[0], v[1], v[2]}; }
 
 // RMS over the poses of |gain ⊙ (m − offset)| − g, in mg.
 double residual_rms_mg(const std::vector<Eigen::Vector3d>& means, const AccelCorrection& correction,

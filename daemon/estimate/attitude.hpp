@@ -13,11 +13,12 @@ namespace pointing::estimate {
 struct AttitudeEstimate {
   std::int64_t t_mono_ns = 0;  // time of the last IMU sample folded in
   Eigen::Quaterniond q_elev_to_ned = Eigen::Quaterniond::Identity();
-  double boresight_az_rad = 0.0;                            // true north through east, [0, 2π)
-  double boresight_el_rad = 0.0;                            // above the horizontal
-  Eigen::Vector3d gyro_bias_rps = Eigen::Vector3d::Zero();  // elevation-frame axes
-  double gyro_bias_sigma_rps = 0.0;                         // RMS over the three axes
-  double temp_c = 0.0;                                      // die temperature of the last IMU sample
+  double boresight_az_rad = 0.0;                                   // true north through east, [0, 2π)
+  double boresight_el_rad = 0.0;                                   // above the horizontal
+  Eigen::Vector3d gyro_bias_rps = Eigen::Vector3d::Zero();         // elevation-frame axes
+  double gyro_bias_sigma_rps = 0.0;                                // RMS over the three axes
+  Eigen::Vector3d gyro_bias_drift_rps2 = Eigen::Vector3d::Zero();  // d(bias)/dt (0 if not modelled)
+  double temp_c = 0.0;                                             // die temperature of the last IMU sample
   // 1σ confidence: tilt = RMS of the two horizontal rotation error components, heading = rotation
   // about NED down. NaN when the estimator does not model it (the paper baseline's heading).
   double sigma_tilt_rad = 0.0;

@@ -41,8 +41,8 @@ void Mekf::set_gyro_bias(const Eigen::Vector3d& bias_rps, double sigma_rps) {
   // The new bias comes from an independent measurement: its error is uncorrelated with the attitude
   // error. Leaving the old (prior-sized) cross-covariance beside a tiny bias variance would make P
   // indefinite and the filter diverge (seen on the bench: a 450 °/s "bias" seconds after a capture).
-  p_.block<3, 3>(0, 3).setZero();
-  p_.block<3, 3>(3, 0).setZero();
+  p_.block<3, kStates>(3, 0).setZero();
+  p_.block<kStates, 3>(0, 3).setZero();
   p_.block<3, 3>(3, 3) = Eigen::Matrix3d::Identity() * sigma_rps * sigma_rps;
 }
 
@@ -60,11 +60,35 @@ void Mekf::initialise_from_accel(const Eigen::Vector3d& up_body) {
   p_.block<3, 3>(0, 0) = r.transpose() * var_ned.asDiagonal() * r;  // NED-frame prior → body error
   const double bias_sigma = bias_preset_ ? bias_preset_sigma_rps_ : config_.initial_bias_sigma_rps;
   p_.block<3, 3>(3, 3) = Eigen::Matrix3d::Identity() * bias_sigma * bias_sigma;
+  const double drift_sigma = config_.gyro_bias_drift_sigma_rps2;
+  p_.block<3, 3>(6, 6) = Eigen::Matrix3d::Identity() * drift_sigma * drift_sigma;
 }
 
-void Mekf::apply_correction(const Eigen::Matrix<double, 6, 1>& dx) {
+void Mekf::apply_correction(const VecX& dx) {
   q_ = (q_ * quat_exp(dx.head<3>())).normalized();
-  bias_rps_ += dx.tail<3>();
+  bias_rps_ += dx.segment<3>(3);
+  drift_rps2_ += dx.tail<3>();
+}
+
+void Mekf::propagate_covariance(const Eigen::Matrix3d& a, double dt_s) {
+  // Φ = [A −dt·I −½dt²·I; 0 I dt·I; 0 0 I]. Rows first (M = Φ·P), then columns (P' = M·Φᵀ): 3×9
+  // block operations instead of two 9×9 products (the filter's cost, estimate_bench).
+  const double c = 0.5 * dt_s * dt_s;
+  p_.middleRows<3>(0) = a * p_.middleRows<3>(0) - dt_s * p_.middleRows<3>(3) - c * p_.middleRows<3>(6);
+  p_.middleRows<3>(3) += dt_s * p_.middleRows<3>(6);
+  p_.middleCols<3>(0) =
+      p_.middleCols<3>(0) * a.transpose() - dt_s * p_.middleCols<3>(3) - c * p_.middleCols<3>(6);
+  p_.middleCols<3>(3) += dt_s * p_.middleCols<3>(6);
+}
+
+template <int M>
+void Mekf::joseph_update(const Eigen::Matrix<double, kStates, M>& k,
+                         const Eigen::Matrix<double, kStates, M>& pht, const Eigen::Matrix<double, M, M>& s) {
+  // Joseph form (I − K·H)·P·(I − K·H)ᵀ + K·R·Kᵀ, expanded with U = P·Hᵀ and S = H·P·Hᵀ + R:
+  // P − K·Uᵀ − U·Kᵀ + K·S·Kᵀ. Exact for any gain (the magnetometer's is projected, not optimal).
+  const Eigen::Matrix<double, kStates, M> ks = k * s;
+  p_ += ks * k.transpose() - k * pht.transpose() - pht * k.transpose();
+  p_ = 0.5 * (p_ + p_.transpose()).eval();
 }
 
 void Mekf::set_accel_correction(const AccelCorrection& correction) {
@@ -83,7 +107,8 @@ void Mekf::set_accel_correction(const AccelCorrection& correction) {
     // wandered 0.4° on the bench for tens of seconds.
     const double bias_sigma = shift_rad * config_.min_tilt_natural_freq_rps;
     const Eigen::Vector3d down_body = q_.conjugate() * Eigen::Vector3d::UnitZ();
-    p_.block<3, 3>(3, 3) += (Eigen::Matrix3d::Identity() - down_body * down_body.transpose()) * bias_sigma * bias_sigma;
+    p_.block<3, 3>(3, 3) +=
+        (Eigen::Matrix3d::Identity() - down_body * down_body.transpose()) * bias_sigma * bias_sigma;
     // The innovation power averaged so far measured the old reference's errors, not sway: start over.
     innovation_power_ = r_accel_noise_;
     accel_updates_ = 0;
@@ -121,14 +146,15 @@ ImuUpdate Mekf::update_imu(const ImuSample& sample) {
   const Eigen::Vector3d omega = gyro - bias_rps_;
   const Eigen::Quaterniond dq = quat_exp(omega * dt_s);
   q_ = (q_ * dq).normalized();
-  Mat6 phi = Mat6::Identity();
-  phi.block<3, 3>(0, 0) = dq.toRotationMatrix().transpose();
-  phi.block<3, 3>(0, 3) = -Eigen::Matrix3d::Identity() * dt_s;
+  bias_rps_ += drift_rps2_ * dt_s;
+  // δθ' = R(dq)ᵀ·δθ − dt·δb − ½dt²·δḃ, δb' = δb + dt·δḃ, δḃ' = δḃ: P' = Φ·P·Φᵀ, by 3×3 blocks.
+  propagate_covariance(dq.toRotationMatrix().transpose(), dt_s);
   const double q_angle = config_.gyro_noise_density_rps_rthz * config_.gyro_noise_density_rps_rthz * dt_s;
   const double q_bias = config_.gyro_bias_walk_rps_rts * config_.gyro_bias_walk_rps_rts * dt_s;
-  p_ = phi * p_ * phi.transpose();
+  const double q_drift = config_.gyro_bias_drift_walk_rps2_rts * config_.gyro_bias_drift_walk_rps2_rts * dt_s;
   p_.diagonal().head<3>().array() += q_angle;
-  p_.diagonal().tail<3>().array() += q_bias;
+  p_.diagonal().segment<3>(3).array() += q_bias;
+  p_.diagonal().tail<3>().array() += q_drift;
   // Scale-factor uncertainty along the rotation axis, for fast turns only: below the dead zone (sway,
   // a few °/s) a scale error is a bounded in-phase error of a few % of the motion, which white
   // process noise would overstate and so let the sway in through the accelerometer.
@@ -151,8 +177,7 @@ ImuUpdate Mekf::update_imu(const ImuSample& sample) {
   if (config_.swing_freq_hz > 0.0) {
     // Pendulum notch (header): band-pass the residual in the payload frame, take that part out.
     // Semi-implicit Euler: ω0·dt = 0.006 at 200 Hz, so the band-pass's peak stays within 0.1 % of 1.
-    const Eigen::Matrix3d r_elev_to_base =
-        (rot_z(az_joint_rad_) * rot_y(el_joint_rad_)).toRotationMatrix();
+    const Eigen::Matrix3d r_elev_to_base = (rot_z(az_joint_rad_) * rot_y(el_joint_rad_)).toRotationMatrix();
     const double w0 = 2.0 * std::numbers::pi * config_.swing_freq_hz;
     const double two_zeta_w0 = 2.0 * config_.swing_notch_damping * w0;
     const Eigen::Vector3d u = r_elev_to_base * residual;
@@ -161,20 +186,23 @@ ImuUpdate Mekf::update_imu(const ImuSample& sample) {
     const Eigen::Vector3d band = two_zeta_w0 * swing_v_;
     // Only as much as is swing: accelerometer noise alone puts r·dt·ζ_b·ω0 per axis (two axes ⟂ up)
     // through the band-pass; a still payload then keeps its full accelerometer (no gyro-only band).
-    const double alpha_band = std::min(1.0, std::max(dt_s / config_.accel_disturbance_avg_s,
-                                                     1.0 / static_cast<double>(accel_updates_ + 1)));
+    const double alpha_band = std::min(
+        1.0, std::max(dt_s / config_.accel_disturbance_avg_s, 1.0 / static_cast<double>(accel_updates_ + 1)));
     band_power_ += alpha_band * (band.squaredNorm() - band_power_);
     const double noise_band_power = 2.0 * r_accel_noise_ * dt_s * 0.5 * two_zeta_w0;
-    swing_weight_ = band_power_ > 0.0 ? std::clamp(1.0 - 2.0 * noise_band_power / band_power_, 0.0, 1.0) : 0.0;
+    swing_weight_ =
+        band_power_ > 0.0 ? std::clamp(1.0 - 2.0 * noise_band_power / band_power_, 0.0, 1.0) : 0.0;
     residual -= r_elev_to_base.transpose() * (swing_weight_ * band);
   }
-  Eigen::Matrix<double, 3, 6> h = Eigen::Matrix<double, 3, 6>::Zero();
+  Eigen::Matrix<double, 3, kStates> h = Eigen::Matrix<double, 3, kStates>::Zero();
   h.block<3, 3>(0, 0) = skew(up_pred);  // up_true ≈ up_pred + up_pred × δθ
 
   // Adaptive R: the innovation power beyond what noise and the filter's own uncertainty explain is a
   // non-gravity specific force (sway); as coloured noise of correlation time τ_c it weighs like white
   // noise of variance (2·τ_c/dt)·power per sample.
-  const Eigen::Matrix3d hph = h * p_ * h.transpose();
+  // H = [H_θ 0 0]: only the attitude block of P enters S.
+  const Eigen::Matrix3d h_theta = h.leftCols<3>();
+  const Eigen::Matrix3d hph = h_theta * p_.topLeftCorner<3, 3>() * h_theta.transpose();
   const double expected_power = r_accel_noise_ + 0.5 * hph.trace();
   // A running mean until the averaging time is filled, then exponential: a ramp up from zero would
   // read a swinging start as calm for the first ~20 s and let the string direction in.
@@ -191,10 +219,10 @@ ImuUpdate Mekf::update_imu(const ImuSample& sample) {
                r_accel_noise_ + (2.0 * config_.accel_disturbance_corr_time_s / dt_s) * excess);
 
   const Eigen::Matrix3d s = hph + Eigen::Matrix3d::Identity() * r_accel;
-  const Eigen::Matrix<double, 6, 3> k = p_ * h.transpose() * s.inverse();
+  const Eigen::Matrix<double, kStates, 3> pht = p_.leftCols<3>() * h_theta.transpose();
+  const Eigen::Matrix<double, kStates, 3> k = pht * s.inverse();
   apply_correction(k * residual);
-  const Mat6 i_kh = Mat6::Identity() - k * h;
-  p_ = i_kh * p_ * i_kh.transpose() + k * (r_accel * k.transpose());  // Joseph form
+  joseph_update<3>(k, pht, s);
   return ImuUpdate::ok;
 }
 
@@ -231,7 +259,7 @@ MagUpdate Mekf::update_mag(const MagSample& sample, double el_joint_rad) {
     // seconds). Project the old heading uncertainty out (rows and columns along NED down in the body
     // frame) and put the measurement's in.
     const Eigen::Vector3d down_body = q_.conjugate() * Eigen::Vector3d::UnitZ();
-    Mat6 t = Mat6::Identity();
+    MatP t = MatP::Identity();
     t.block<3, 3>(0, 0) -= down_body * down_body.transpose();
     const double sigma_heading = config_.mag_noise_ut / horizontal_ut;
     p_ = t * p_ * t.transpose();
@@ -246,11 +274,12 @@ MagUpdate Mekf::update_mag(const MagSample& sample, double el_joint_rad) {
   const Eigen::Matrix3d r_hat = q_.toRotationMatrix();
   const Eigen::Vector3d daz_dm(-m_ned.y() / (horizontal_ut * horizontal_ut),
                                m_ned.x() / (horizontal_ut * horizontal_ut), 0.0);
-  Eigen::Matrix<double, 1, 6> h = Eigen::Matrix<double, 1, 6>::Zero();
+  Eigen::Matrix<double, 1, kStates> h = Eigen::Matrix<double, 1, kStates>::Zero();
   h.head<3>() = -(daz_dm.transpose() * r_hat * skew(m_elev));
   const double sigma_heading = config_.mag_noise_ut / horizontal_ut;
   const double r = sigma_heading * sigma_heading;
-  const double s = (h * p_ * h.transpose())(0, 0) + r;
+  const VecX pht = p_.leftCols<3>() * h.head<3>().transpose();  // h = [h_θ 0 0]
+  const double s = h.head<3>().dot(pht.head<3>()) + r;
   // 5σ, but never tighter than 2°: unmodelled (sway-correlated) tilt errors must not lock it out.
   const double gate_rad =
       std::max(config_.mag_innovation_gate_sigma * std::sqrt(s), config_.mag_innovation_gate_floor_rad);
@@ -266,12 +295,11 @@ MagUpdate Mekf::update_mag(const MagSample& sample, double el_joint_rad) {
     return MagUpdate::innovation_rejected;
   }
   mag_consecutive_rejects_ = 0;
-  Eigen::Matrix<double, 6, 1> k = p_ * h.transpose() / s;
+  VecX k = pht / s;
   const Eigen::Vector3d down_body = r_hat.transpose() * Eigen::Vector3d::UnitZ();
   k.head<3>() = down_body * down_body.dot(k.head<3>());
   apply_correction(k * innovation);
-  const Mat6 i_kh = Mat6::Identity() - k * h;
-  p_ = i_kh * p_ * i_kh.transpose() + k * (r * k.transpose());
+  joseph_update<1>(k, pht, Eigen::Matrix<double, 1, 1>(s));
   return MagUpdate::ok;
 }
 
@@ -283,7 +311,8 @@ AttitudeEstimate Mekf::estimate() const {
   e.boresight_az_rad = azel.az_rad;
   e.boresight_el_rad = azel.el_rad;
   e.gyro_bias_rps = bias_rps_;
-  e.gyro_bias_sigma_rps = std::sqrt(std::max(0.0, p_.diagonal().tail<3>().mean()));
+  e.gyro_bias_drift_rps2 = drift_rps2_;
+  e.gyro_bias_sigma_rps = std::sqrt(std::max(0.0, p_.diagonal().segment<3>(3).mean()));
   e.temp_c = temp_c_;
   const Eigen::Matrix3d r = q_.toRotationMatrix();
   const Eigen::Matrix3d p_ned = r * p_.block<3, 3>(0, 0) * r.transpose();

@@ -71,7 +71,17 @@ TEST(AccelCalibration, SixPositionFitRecoversDatasheetOffsetsAndScale) {
       EXPECT_NEAR(c.correction.gain[i], 1.0 / (1.0 + config.accel_scale_error[i]), 5e-4) << "chip " << chip;
     }
     EXPECT_LT(c.residual_rms_mg, 0.5);
-    EXPECT_TRUE(c.within_datasheet());
+    // The flag compares the fit with the datasheet bounds: a chip drawn within 1 mg / 0.1 % of a
+    // bound may fit just outside it (the fit is good to 0.5 mg / 0.05 %), so only clear cases count.
+    const Eigen::Vector3d bound_mg(50.0, 50.0, 80.0);
+    bool clearly_inside = true;
+    for (int i = 0; i < 3; ++i) {
+      clearly_inside = clearly_inside && std::abs(config.accel_offset_mg[i]) < bound_mg[i] - 1.0 &&
+                       std::abs(config.accel_scale_error[i]) < 0.03 - 1e-3;
+    }
+    if (clearly_inside) {
+      EXPECT_TRUE(c.within_datasheet()) << "chip " << chip;
+    }
     // The point of it: the tilt of an arbitrary resting pose, raw and corrected.
     std::int64_t t_ns = 1'000'000'000'000;
     const Eigen::Vector3d up(0.3, -0.5, -0.81);

@@ -1,6 +1,7 @@
 // EST-3..EST-7: the MEKF's behaviour on known truth — spin recovery, bias convergence on a swinging
 // payload, |a| gating, mounting rotation, magnetometer through the elevation joint, honest σ.
 #include <cmath>
+#include <iostream>
 #include <numbers>
 
 #include <gtest/gtest.h>
@@ -161,6 +162,62 @@ TEST(Mekf, GyroBiasConvergesAfterStartOnSwingingPayload) {
   // From the ±20 °/s ZRO prior to within 0.1 °/s of truth on every axis (the injected bias is 0.6 °/s).
   EXPECT_LT(err_dps.cwiseAbs().maxCoeff(), 0.1);
   EXPECT_LT(sigma_dps, 0.1);
+}
+
+// EST-17: on a swinging payload the tilt loop runs at its floor (the accelerometer sees the string),
+// where a thermal ramp in the gyro bias would be a steady tilt error of ramp/ωn² for a bias-only
+// filter. The bias-drift states take the ramp in; switched off, the same filter trails it.
+TEST(Mekf, BiasDriftStatesFollowAThermalRampOnASwingingPayload) {
+  const ComparisonSetup setup = sway_setup();  // 0.2 °/s bias + 0.001 °/s² ramp (CONTROL.md §5)
+  const std::uint64_t seed = fresh_seed("drift on swing");
+  auto run = [&](bool drift_states, Eigen::Vector3d* drift_dps2) {
+    Scenario sc(setup.scenario, seed);
+    estimate::MekfConfig config;
+    config.swing_freq_hz = setup.ours_swing_freq_hz;
+    if (!drift_states) {
+      config.gyro_bias_drift_sigma_rps2 = 0.0;
+      config.gyro_bias_drift_walk_rps2_rts = 0.0;
+    }
+    estimate::Mekf f(config);
+    f.set_declination_rad(sc.declination_rad());
+    double sq_el = 0.0;
+    int n = 0;
+    Eigen::Vector3d drift_sum = Eigen::Vector3d::Zero();
+    int drift_n = 0;
+    const int total = static_cast<int>((setup.warmup_s + setup.scored_s) * 200.0);
+    for (int i = 0; i < total; ++i) {
+      const ScenarioStep s = sc.next();
+      f.set_gimbal_joints(s.az_joint_rad, s.el_joint_rad);
+      f.update_imu(s.imu);
+      if (s.mag) {
+        f.update_mag(*s.mag, s.el_joint_rad);
+      }
+      if (s.t_s < setup.warmup_s) continue;
+      const double d = f.estimate().boresight_el_rad - s.el_true_rad;
+      sq_el += d * d;
+      ++n;
+      if (i >= total - 100 * 200) {
+        drift_sum += f.estimate().gyro_bias_drift_rps2;
+        ++drift_n;
+      }
+    }
+    *drift_dps2 = drift_sum / drift_n / kDeg;  // mean over the last 100 s
+    return std::sqrt(sq_el / n) / kDeg;
+  };
+  Eigen::Vector3d drift_on, drift_off;
+  const double with_drift_deg = run(true, &drift_on);
+  const double without_deg = run(false, &drift_off);
+  std::cout << "sway with a 0.001 deg/s^2 ramp: elevation error " << with_drift_deg
+            << " deg with drift states, " << without_deg << " without; estimated drift "
+            << drift_on.transpose() << " deg/s^2\n";
+  // Seeds 100–103 of pointing-eval: 0.157° against 0.214° (0.73).
+  EXPECT_LT(with_drift_deg, 0.9 * without_deg);
+  EXPECT_EQ(drift_off, Eigen::Vector3d::Zero());
+  // The chip's ramp is 0.001 °/s² on each axis (identity mounting). The tilt axes (elevation frame x
+  // and y) learn it; z is mostly about the vertical at 30° elevation (magnetometer only). The bias's
+  // own random walk (2e-3 °/s/√s) looks like a drift of that over √T, so only the two axes' mean is
+  // held to 35 % (seen: 0.66–1.25 × the ramp per axis over 8 seeds).
+  EXPECT_NEAR(0.5 * (drift_on(0) + drift_on(1)), 0.001, 3.5e-4);
 }
 
 TEST(Mekf, RejectsAccelerometerAwayFromOneG) {

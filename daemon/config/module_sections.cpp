@@ -50,10 +50,17 @@ void read_module_sections(Section& root, DaemonConfig& c) {
     // The flight train's length sets the pendulum notch's frequency, f0 = √(g/L)/2π (mekf.hpp); 0: off.
     const double train_m = s.number("flight_train_length_m", 0.0, 0.0, 200.0);
     if (train_m > 0.0 && train_m < 0.5) {
-      s.error("flight_train_length_m", "a flight train shorter than 0.5 m is not a pendulum to notch; 0 turns the notch off");
+      s.error("flight_train_length_m",
+              "a flight train shorter than 0.5 m is not a pendulum to notch; 0 turns the notch off");
     }
-    e.ours.swing_freq_hz = train_m > 0.0 ? std::sqrt(e.ours.gravity_mps2 / train_m) / (2.0 * std::numbers::pi) : 0.0;
+    e.ours.swing_freq_hz =
+        train_m > 0.0 ? std::sqrt(e.ours.gravity_mps2 / train_m) / (2.0 * std::numbers::pi) : 0.0;
     e.startup_gyro_capture = s.boolean("startup_gyro_capture", e.startup_gyro_capture);
+    // The MEKF's gyro bias-drift states (mekf.hpp; off by default, see the figures there).
+    if (s.boolean("gyro_bias_drift_states", false)) {
+      e.ours.gyro_bias_drift_sigma_rps2 = estimate::kGyroBiasDriftSigmaRps2;
+      e.ours.gyro_bias_drift_walk_rps2_rts = estimate::kGyroBiasDriftWalkRps2Rts;
+    }
     s.finish();
   }
   {

@@ -109,6 +109,13 @@ void Mekf::set_accel_correction(const AccelCorrection& correction) {
     const Eigen::Vector3d down_body = q_.conjugate() * Eigen::Vector3d::UnitZ();
     p_.block<3, 3>(3, 3) +=
         (Eigen::Matrix3d::Identity() - down_body * down_body.transpose()) * bias_sigma * bias_sigma;
+    // The drift states took in the same errors, and a "ramp" learned over half a minute of poses means
+    // nothing: back to their prior (zero, uncorrelated).
+    drift_rps2_.setZero();
+    p_.middleRows<3>(6).setZero();
+    p_.middleCols<3>(6).setZero();
+    p_.block<3, 3>(6, 6) =
+        Eigen::Matrix3d::Identity() * config_.gyro_bias_drift_sigma_rps2 * config_.gyro_bias_drift_sigma_rps2;
     // The innovation power averaged so far measured the old reference's errors, not sway: start over.
     innovation_power_ = r_accel_noise_;
     accel_updates_ = 0;

@@ -11,8 +11,8 @@
 //   measurement variance R = R_noise + (2·τ_c/dt)·(excess innovation power): on a swinging payload the
 //   accelerometer sees the string, so the sway raises R and the crossover falls well below the 0.2 Hz
 //   pendulum (CONTROL.md §5, "KF, R = accel noise + sway variance ×30" at 100 Hz ⇒ τ_c = 0.15 s),
-//   capped so the tilt loop keeps a natural frequency of at least 0.10 rad/s (bias drift; the drift
-//   states take a thermal ramp in, so the floor need not outrun one).
+//   capped so the tilt loop keeps a natural frequency of at least 0.15 rad/s (bias drift; with the
+//   optional drift states a thermal ramp is a state, so a lower floor need not outrun one).
 // - Pendulum notch (swing_freq_hz > 0): the string's swing is a lightly damped mode at the flight
 //   train's f0 = √(g/L)/2π (CONTROL.md §4: 0.2 Hz, ζ 0.05), locked to the payload's axes. The part of
 //   the accelerometer's residual that lies in a band around f0, in the payload (base) frame, is taken
@@ -35,6 +35,9 @@
 
 namespace pointing::estimate {
 
+inline constexpr double kGyroBiasDriftSigmaRps2 = 0.002 * std::numbers::pi / 180.0;
+inline constexpr double kGyroBiasDriftWalkRps2Rts = 1e-5 * std::numbers::pi / 180.0;
+
 struct MekfConfig {
   Eigen::Quaterniond q_imu_chip_to_elev = Eigen::Quaterniond::Identity();
   Eigen::Quaterniond q_mag_chip_to_az = Eigen::Quaterniond::Identity();
@@ -45,13 +48,16 @@ struct MekfConfig {
   double gyro_noise_density_rps_rthz = 0.005 * std::numbers::pi / 180.0;
   // Gyro bias random walk: 2e-3 °/s/√s (CONTROL.md §5, ⚠ assumption; the datasheet gives none).
   double gyro_bias_walk_rps_rts = 2e-3 * std::numbers::pi / 180.0;
-  // Gyro bias drift states (the bias's rate of change, 3 more states; 0 prior σ = off): a thermal
-  // ramp is then a state the filter follows, not an error the tilt loop must outrun, so the loop's
-  // floor can sit below the pendulum's slow lean. Prior 1σ 0.002 °/s² (twice CONTROL.md §5's dynamic
-  // test ramp, ⚠ no datasheet figure); the drift itself wanders 1e-5 °/s²/√s (⚠ assumption: a ramp
-  // that changes over tens of minutes, as the payload's temperature does in ascent).
-  double gyro_bias_drift_sigma_rps2 = 0.002 * std::numbers::pi / 180.0;
-  double gyro_bias_drift_walk_rps2_rts = 1e-5 * std::numbers::pi / 180.0;
+  // Gyro bias drift states (the bias's rate of change, 3 more states; off when both are 0, the
+  // default): a thermal ramp is then a state the filter follows, not an error the tilt loop must
+  // outrun, so the loop's floor can sit below the pendulum's slow lean. With them on: prior 1σ
+  // 0.002 °/s² (twice CONTROL.md §5's dynamic-test ramp, ⚠ no datasheet figure), wander
+  // 1e-5 °/s²/√s (⚠ a ramp that changes over tens of minutes, as the payload's temperature does in
+  // ascent) — kGyroBiasDrift*. Off by default: on the bench they and the 0.10 rad/s floor they allow
+  // took turbulent stability 0.56° → 0.44° but float 0.037° / 0.042° → 0.096° / 0.147° (seed 9003;
+  // daemon/estimate/README.md EST-17). `[estimate] gyro_bias_drift_states = true`.
+  double gyro_bias_drift_sigma_rps2 = 0.0;
+  double gyro_bias_drift_walk_rps2_rts = 0.0;
   // Gyro sensitivity tolerance ±3 % (PS-MPU-6000A §6.1), as a 1σ scale uncertainty.
   double gyro_scale_sigma = 0.03;
   // Applied above 20 °/s: the sway's rates (CONTROL.md §4: 1.35/3.87 °/s RMS in elevation/tilt) stay
@@ -71,11 +77,11 @@ struct MekfConfig {
   // Floor on the tilt loop's natural frequency ωn = (q_bias / r)^¼: R is capped so the bias states
   // still follow thermal drift. CONTROL.md §5: on turbulent sway a Mahony PI at ωn = 0.1 rad/s did
   // best (0.195° against 0.36° at 0.05 and 0.29° at 0.2 rad/s). On this filter, `pointing-eval
-  // fusion` sway (0.001 °/s² ramp), seeds 100–103: without the drift states 0.214/0.179/0.179° at
-  // 0.10/0.12/0.15 rad/s; with them 0.245/0.157/0.159/0.176° at 0.07/0.10/0.12/0.15 rad/s (0.07: the
-  // ramp is no longer taken in within the 60 s warm-up, a mean error of 0.16° remains). On the bench
-  // (turbulent 9001, 60 s) 0.15 → 0.10 took the estimator's elevation error from 0.358° to 0.291°.
-  double min_tilt_natural_freq_rps = 0.10;
+  // fusion` sway (0.001 °/s² ramp), seeds 100–103: 0.214/0.179/0.176° at 0.10/0.12/0.15 rad/s; with
+  // the drift states 0.245/0.157/0.159/0.176° at 0.07/0.10/0.12/0.15 rad/s. The floor also sets how
+  // fast the tilt recovers from the ground procedure's transients: at 0.10 the bench's float (seed
+  // 9003) pointed 0.096° instead of 0.037°, most of it in its first 20 s (EST-17), so 0.15 stays.
+  double min_tilt_natural_freq_rps = 0.15;
   // Pendulum notch (header comment): the flight train's swing frequency, 0 = off. The payload team
   // knows its train length L (f0 = √(g/L)/2π; CONTROL.md §4: 5–8 m → 0.18–0.22 Hz).
   double swing_freq_hz = 0.0;
@@ -118,7 +124,7 @@ class Mekf final : public AttitudeEstimator {
   }
   // A new accelerometer calibration moves the gravity reference by up to its offset change (50 mg is
   // 2.9°): the attitude variance is widened by that much so the tilt follows in a few updates instead
-  // of at the tilt loop's 0.10 rad/s, and the adaptive R's innovation average restarts (it measured
+  // of at the tilt loop's 0.15 rad/s, and the adaptive R's innovation average restarts (it measured
   // the old reference's errors, not sway). Allocation-free (RT loop).
   void set_accel_correction(const AccelCorrection& correction) override;
   // The gimbal joints now (azimuth from the MX-28 encoder, elevation as commanded): they turn the

@@ -92,6 +92,22 @@ TEST(LoadConfig, FlightTrainLengthSetsThePendulumNotch) {
   EXPECT_THAT(bad.error(), HasSubstr("not a pendulum"));
 }
 
+TEST(LoadConfig, GyroBiasDriftStatesAreOptIn) {
+  testing::TempFile none("");
+  auto off = load_config(none.path());
+  ASSERT_TRUE(off) << off.error();
+  EXPECT_DOUBLE_EQ(off->estimate.ours.gyro_bias_drift_sigma_rps2, 0.0);
+  testing::TempFile on_file("[estimate]\ngyro_bias_drift_states = true\n");
+  auto on = load_config(on_file.path());
+  ASSERT_TRUE(on) << on.error();
+  EXPECT_DOUBLE_EQ(on->estimate.ours.gyro_bias_drift_sigma_rps2, estimate::kGyroBiasDriftSigmaRps2);
+  EXPECT_DOUBLE_EQ(on->estimate.ours.gyro_bias_drift_walk_rps2_rts, estimate::kGyroBiasDriftWalkRps2Rts);
+  testing::TempFile wrong("[estimate]\ngyro_bias_drift_states = 1\n");
+  auto bad = load_config(wrong.path());
+  ASSERT_FALSE(bad);
+  EXPECT_THAT(bad.error(), HasSubstr("estimate.gyro_bias_drift_states"));
+}
+
 TEST(LoadConfig, ShippedConfigsAreValid) {
   const char* src = std::getenv("POINTING_SOURCE_DIR");
   ASSERT_NE(src, nullptr);

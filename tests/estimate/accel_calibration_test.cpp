@@ -226,13 +226,21 @@ TEST(Mekf, AccelCorrectionRemovesTheZeroGOffsetsTilt) {
   sensors::ImuModel bench_imu(c.imu, 17);
   const auto cal = estimate::fit_accel_calibration(six_positions(bench_imu), {}).calibration.value();
 
-  estimate::Mekf f;
+  estimate::MekfConfig config;  // with the optional drift states, which must start over too
+  config.gyro_bias_drift_sigma_rps2 = estimate::kGyroBiasDriftSigmaRps2;
+  config.gyro_bias_drift_walk_rps2_rts = estimate::kGyroBiasDriftWalkRps2Rts;
+  estimate::Mekf f(config);
   f.set_declination_rad(sc.declination_rad());
   double el_err_before = 0.0;
   double worst_after = 0.0;
   for (int i = 0; i < 200 * 60; ++i) {
     const ScenarioStep s = sc.next();
-    if (i == 200 * 30) f.set_accel_correction(cal.correction);
+    if (i == 200 * 30) {
+      // The drift states learned against the old reference start over (EST-17).
+      EXPECT_GT(f.estimate().gyro_bias_drift_rps2.norm(), 0.0);
+      f.set_accel_correction(cal.correction);
+      EXPECT_EQ(f.estimate().gyro_bias_drift_rps2, Eigen::Vector3d::Zero());
+    }
     f.update_imu(s.imu);
     if (s.mag) f.update_mag(*s.mag, s.el_joint_rad);
     const double el_err = std::abs(f.estimate().boresight_el_rad - s.el_true_rad) / kDeg;

@@ -49,10 +49,14 @@ double Scenario::declination_rad() const {
   return std::atan2(config_.field_ned_ut.y(), config_.field_ned_ut.x());
 }
 
+double Scenario::spin_rad(const disturbance::Sample& d) const {
+  return config_.base_spin ? d.azimuth.angle_deg * kDegToRad : 0.0;
+}
+
 Eigen::Quaterniond Scenario::base_attitude(const disturbance::Sample& d) const {
   const double pitch = d.elevation.angle_deg * kDegToRad;
   const double roll = d.tilt.angle_deg * kDegToRad;
-  return rot_z(config_.base_heading_rad) * rot_y(config_.base_pitch_rad + pitch) *
+  return rot_z(config_.base_heading_rad + spin_rad(d)) * rot_y(config_.base_pitch_rad + pitch) *
          rot_x(config_.base_roll_rad + roll);
 }
 
@@ -61,7 +65,7 @@ ScenarioStep Scenario::next() {
   ScenarioStep s;
   s.t_s = static_cast<double>(step_) / config_.rate_hz;
   const auto t_ns = static_cast<std::int64_t>(std::llround(s.t_s * 1e9));
-  s.az_joint_rad = config_.az_joint_rad ? config_.az_joint_rad(s.t_s) : 0.0;
+  s.az_joint_rad = (config_.az_joint_rad ? config_.az_joint_rad(s.t_s) : 0.0) - spin_rad(d);
   s.el_joint_rad = config_.el_joint_deg * kDegToRad;
   const Eigen::Quaterniond q_base = base_attitude(d);
   const Eigen::Quaterniond q_az = q_base * rot_z(s.az_joint_rad);
@@ -76,7 +80,7 @@ ScenarioStep Scenario::next() {
   q_prev_ = q_elev;
   // Specific force: along the string, which is tilted from the vertical by the swing part of the base
   // motion only (a crooked gondola's offsets and the non-pendulum rocking are seen by the accelerometer).
-  const Eigen::Quaterniond q_heading = rot_z(config_.base_heading_rad);
+  const Eigen::Quaterniond q_heading = rot_z(config_.base_heading_rad + spin_rad(d));
   const Eigen::Quaterniond q_swing = q_heading * rot_y(d.elevation.swing_angle_deg * kDegToRad) *
                                      rot_x(d.tilt.swing_angle_deg * kDegToRad) * q_heading.conjugate();
   const Eigen::Vector3d f_ned = q_swing * Eigen::Vector3d(0.0, 0.0, -sensors::kStandardGravityMps2);
@@ -122,6 +126,12 @@ ComparisonSetup sway_setup() {
   s.scenario.imu.gyro_bias_ramp_dps2 = Eigen::Vector3d(0.001, 0.001, 0.001);
   s.warmup_s = 60.0;
   s.scored_s = 300.0;
+  return s;
+}
+
+ComparisonSetup sway_spin_setup() {
+  ComparisonSetup s = sway_setup();
+  s.scenario.base_spin = true;
   return s;
 }
 

@@ -30,6 +30,11 @@ struct ScenarioConfig {
   double el_joint_deg = 30.0;
   // Azimuth joint angle as a function of time (rad); default: held at 0.
   std::function<double(double)> az_joint_rad = nullptr;
+  // The base also turns with the disturbance's azimuth motion (the turbulent spin, 25.7 °/s RMS) and
+  // the azimuth joint takes it out exactly, as a stabilised gimbal does: the IMU keeps its heading
+  // while the swing, locked to the payload's axes (CONTROL.md §4, as the bench's world), turns under
+  // it. The bench's geometry, at the eval's speed.
+  bool base_spin = false;
   // Base tilt offsets (a gondola that hangs crooked), rad.
   double base_pitch_rad = 0.0;
   double base_roll_rad = 0.0;
@@ -63,6 +68,7 @@ class Scenario {
 
  private:
   Eigen::Quaterniond base_attitude(const disturbance::Sample& d) const;
+  double spin_rad(const disturbance::Sample& d) const;
   ScenarioConfig config_;
   disturbance::Generator generator_;
   sensors::ImuModel imu_;
@@ -99,7 +105,8 @@ struct ComparisonSetup {
 ElevationComparison compare_elevation(const ComparisonSetup& setup, std::uint64_t seed);
 
 // CONTROL.md §5 setups for pointing-eval fusion and the tests.
-ComparisonSetup static_setup();  // still payload at 30°, 0.5 °/s unknown gyro bias
-ComparisonSetup sway_setup();    // turbulent sway, 0.2 °/s bias plus a 0.001 °/s² ramp
+ComparisonSetup static_setup();     // still payload at 30°, 0.5 °/s unknown gyro bias
+ComparisonSetup sway_setup();       // turbulent sway, 0.2 °/s bias plus a 0.001 °/s² ramp
+ComparisonSetup sway_spin_setup();  // the same with the base spinning under a stabilised gimbal
 
 }  // namespace pointing::estimate_test

@@ -45,6 +45,20 @@ TEST(Fusion, TurbulentSwayBeatsPaperKalmanByPointThree) {
   EXPECT_LE(r.ours_deg, 0.3 * r.paper_kalman_deg);
 }
 
+// The bench's geometry: the payload spins (25.7 °/s RMS) under the stabilised gimbal, so the swing
+// (locked to the payload's axes) turns under the IMU and the big tilt-axis swing reaches the
+// boresight's elevation too. Seeds 100–103 (pointing-eval fusion, 300 s): ours 0.37°, paper 2.2°
+// (ratio 0.15–0.19).
+TEST(Fusion, SwayUnderASpinningPayloadBeatsPaperKalmanByPointThree) {
+  const std::uint64_t seed = fresh_seed("sway spin");
+  ComparisonSetup setup = sway_spin_setup();
+  setup.scored_s = 240.0;
+  const ElevationComparison r = compare_elevation(setup, seed);
+  std::cout << "sway+spin: accel " << r.accel_only_deg << " paper " << r.paper_kalman_deg << " ours "
+            << r.ours_deg << " deg\n";
+  EXPECT_LE(r.ours_deg, 0.3 * r.paper_kalman_deg);
+}
+
 // EST-16: the pendulum notch. On the same sway it takes the 0.2 Hz swing out (with the flight train's
 // length known, and with an 8 m train flown as 6.2 m), and on a still payload it stays out of the way.
 TEST(Fusion, PendulumNotchTakesTheSwingOutAndLeavesAStillPayloadAlone) {
@@ -58,7 +72,8 @@ TEST(Fusion, PendulumNotchTakesTheSwingOutAndLeavesAStillPayloadAlone) {
   const double with_notch = compare_elevation(sway, seed).ours_deg;
   const double without = compare_elevation(sway_off, seed).ours_deg;
   const double wrong_train = compare_elevation(sway_8m, seed).ours_deg;
-  std::cout << "sway: notch " << with_notch << " (8 m train " << wrong_train << ") without " << without << " deg\n";
+  std::cout << "sway: notch " << with_notch << " (8 m train " << wrong_train << ") without " << without
+            << " deg\n";
   // Over seeds: 0.69–0.88 of the error without the notch, 0.72–0.90 with the 8 m train.
   EXPECT_LT(with_notch, 0.95 * without);
   EXPECT_LT(wrong_train, 0.97 * without);

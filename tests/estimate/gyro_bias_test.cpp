@@ -49,7 +49,8 @@ TEST(GyroBiasCapture, AnUntrimmedAccelerometerDoesNotStopTheCapture) {
   c.imu.accel_offset_mg = Eigen::Vector3d(0.0, 0.0, -75.0);
   c.imu.accel_scale_error = Eigen::Vector3d(0.0, 0.0, 0.025);
   estimate::GyroBiasCapture raw;
-  EXPECT_EQ(run_capture(c, fresh_seed("untrimmed capture"), raw), estimate::CaptureStatus::done) << raw.last_failure();
+  EXPECT_EQ(run_capture(c, fresh_seed("untrimmed capture"), raw), estimate::CaptureStatus::done)
+      << raw.last_failure();
   estimate::GyroBiasCaptureConfig strict;
   strict.accel_correction.calibrated = true;  // identity, but claimed calibrated: 1.10 g is then wrong
   estimate::GyroBiasCapture calibrated(strict);

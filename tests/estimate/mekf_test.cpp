@@ -164,19 +164,21 @@ TEST(Mekf, GyroBiasConvergesAfterStartOnSwingingPayload) {
   EXPECT_LT(sigma_dps, 0.1);
 }
 
-// EST-17: on a swinging payload the tilt loop runs at its floor (the accelerometer sees the string),
-// where a thermal ramp in the gyro bias would be a steady tilt error of ramp/ωn² for a bias-only
-// filter. The bias-drift states take the ramp in; switched off, the same filter trails it.
+// EST-17 (optional drift states): on a swinging payload the tilt loop runs at its floor (the
+// accelerometer sees the string), where a thermal ramp in the gyro bias would be a steady tilt error
+// of ramp/ωn² for a bias-only filter. At a 0.10 rad/s floor the drift states take the ramp in;
+// switched off (the default), the same filter trails it.
 TEST(Mekf, BiasDriftStatesFollowAThermalRampOnASwingingPayload) {
   const ComparisonSetup setup = sway_setup();  // 0.2 °/s bias + 0.001 °/s² ramp (CONTROL.md §5)
   const std::uint64_t seed = fresh_seed("drift on swing");
-  auto run = [&](bool drift_states, Eigen::Vector3d* drift_dps2) {
-    Scenario sc(setup.scenario, seed);
+  auto run = [&](std::uint64_t run_seed, bool drift_states, Eigen::Vector3d* drift_dps2) {
+    Scenario sc(setup.scenario, run_seed);
     estimate::MekfConfig config;
     config.swing_freq_hz = setup.ours_swing_freq_hz;
-    if (!drift_states) {
-      config.gyro_bias_drift_sigma_rps2 = 0.0;
-      config.gyro_bias_drift_walk_rps2_rts = 0.0;
+    config.min_tilt_natural_freq_rps = 0.10;  // the floor the drift states are for
+    if (drift_states) {
+      config.gyro_bias_drift_sigma_rps2 = estimate::kGyroBiasDriftSigmaRps2;
+      config.gyro_bias_drift_walk_rps2_rts = estimate::kGyroBiasDriftWalkRps2Rts;
     }
     estimate::Mekf f(config);
     f.set_declination_rad(sc.declination_rad());
@@ -204,19 +206,26 @@ TEST(Mekf, BiasDriftStatesFollowAThermalRampOnASwingingPayload) {
     *drift_dps2 = drift_sum / drift_n / kDeg;  // mean over the last 100 s
     return std::sqrt(sq_el / n) / kDeg;
   };
-  Eigen::Vector3d drift_on, drift_off;
-  const double with_drift_deg = run(true, &drift_on);
-  const double without_deg = run(false, &drift_off);
+  // Three runs (seed, seed+1, seed+2): one 300 s record varies by ±15 % with the sway's realisation.
+  double with_drift_deg = 0.0, without_deg = 0.0;
+  Eigen::Vector3d drift_on = Eigen::Vector3d::Zero(), drift_off = Eigen::Vector3d::Zero();
+  for (std::uint64_t k = 0; k < 3; ++k) {
+    Eigen::Vector3d d_on, d_off;
+    with_drift_deg += run(seed + k, true, &d_on) / 3.0;
+    without_deg += run(seed + k, false, &d_off) / 3.0;
+    drift_on += d_on / 3.0;
+    drift_off += d_off;
+  }
   std::cout << "sway with a 0.001 deg/s^2 ramp: elevation error " << with_drift_deg
             << " deg with drift states, " << without_deg << " without; estimated drift "
             << drift_on.transpose() << " deg/s^2\n";
-  // Seeds 100–103 of pointing-eval: 0.157° against 0.214° (0.73).
+  // Seeds 100–103 of pointing-eval: 0.157° against 0.214° (0.73); single seeds 0.65–0.92.
   EXPECT_LT(with_drift_deg, 0.9 * without_deg);
   EXPECT_EQ(drift_off, Eigen::Vector3d::Zero());
   // The chip's ramp is 0.001 °/s² on each axis (identity mounting). The tilt axes (elevation frame x
   // and y) learn it; z is mostly about the vertical at 30° elevation (magnetometer only). The bias's
-  // own random walk (2e-3 °/s/√s) looks like a drift of that over √T, so only the two axes' mean is
-  // held to 35 % (seen: 0.66–1.25 × the ramp per axis over 8 seeds).
+  // own random walk (2e-3 °/s/√s) looks like a drift of that over √T, so only the two axes' mean (over the
+  // three runs) is held to 35 % (seen: 0.66–1.25 × the ramp per axis over 8 seeds).
   EXPECT_NEAR(0.5 * (drift_on(0) + drift_on(1)), 0.001, 3.5e-4);
 }
 

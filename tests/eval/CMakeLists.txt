@@ -11,3 +11,12 @@ if(TARGET pointing_fusion_eval AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fusion_eva
   target_link_libraries(pointing-eval PRIVATE pointing_fusion_eval)
   target_compile_definitions(pointing-eval PRIVATE POINTING_EVAL_HAVE_FUSION=1)
 endif()
+
+# `pointing-eval world`: the MEKF on the bench world (tests/bench/world, defined after this folder; a
+# target name resolves at generation).
+add_library(pointing_eval_world STATIC world_estimator_eval.cpp)
+target_link_libraries(pointing_eval_world PUBLIC pointing_options pointing_bench_world pointing_estimate
+                                                 pointing_sensor_models nlohmann_json::nlohmann_json)
+target_compile_definitions(pointing_eval_world PRIVATE POINTING_EVAL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_link_libraries(pointing-eval PRIVATE pointing_eval_world)
+pointing_add_test(NAME eval_world_tests SOURCES world_estimator_eval_test.cpp LIBS pointing_eval_world)

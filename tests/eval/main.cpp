@@ -1,6 +1,8 @@
 // pointing-eval: offline evaluations that print a table and, last, one JSON object (DESIGN.md contracts).
 //   pointing-eval step                 controller step metrics, ours beside the paper's
 //   pointing-eval fusion [--seed N]    estimator jitter (built when tests/eval/fusion_eval.cpp exists)
+//   pointing-eval world [--scenario S] [--seed N] [--duration S]
+//                                      the MEKF on the bench world's sensors, ideal gimbal
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -14,6 +16,7 @@
 #ifdef POINTING_EVAL_HAVE_FUSION
 #include "tests/eval/fusion_eval.hpp"
 #endif
+#include "tests/eval/world_estimator_eval.hpp"
 
 namespace {
 
@@ -51,6 +54,41 @@ int run_step() {
   return 0;
 }
 
+int run_world(int argc, char** argv) {
+  std::string scenario = "turbulent";
+  std::uint64_t seed = 9101;  // not a seed the bench's tests or the README's table fly
+  double duration_s = 120.0;
+  for (int i = 2; i < argc; ++i) {
+    const std::string flag = argv[i];
+    if (i + 1 >= argc) {
+      std::cerr << "pointing-eval world: " << flag << " needs a value\n";
+      return 2;
+    }
+    const std::string value = argv[++i];
+    char* end = nullptr;
+    if (flag == "--scenario") {
+      scenario = value;
+    } else if (flag == "--seed") {
+      seed = std::strtoull(value.c_str(), &end, 10);
+    } else if (flag == "--duration") {
+      duration_s = std::strtod(value.c_str(), &end);
+      if (!(duration_s >= 40.0 && duration_s <= 3600.0)) end = nullptr;
+    } else {
+      std::cerr << "pointing-eval world: unknown option " << flag << "\n";
+      return 2;
+    }
+    if (flag != "--scenario" && (end == nullptr || *end != '\0')) {
+      std::cerr << "pointing-eval world: bad " << flag << " \"" << value << "\""
+                << (flag == "--duration" ? " (40–3600 s)\n" : "\n");
+      return 2;
+    }
+  }
+  const nlohmann::json result =
+      pointing::eval::run_world_estimator_eval(scenario, seed, duration_s, std::cout);
+  std::cout << result.dump() << std::endl;
+  return result.contains("error") ? 2 : 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -74,6 +112,10 @@ int main(int argc, char** argv) {
     return 2;
 #endif
   }
-  std::cerr << "usage: pointing-eval step | fusion [--seed N]\n";
+  if (verb == "world") {
+    return run_world(argc, argv);
+  }
+  std::cerr
+      << "usage: pointing-eval step | fusion [--seed N] | world [--scenario S] [--seed N] [--duration S]\n";
   return verb == "--help" || verb == "-h" ? 0 : 2;
 }

@@ -81,16 +81,29 @@ ControlOutputs PointingController::step(const ControlInputs& in) {
   // rate is the encoder's angle differenced (daemon/control/calm_detector.hpp). Its history goes
   // with the attitude or the servo, and in hold: the ground crew turns a held payload by hand (the
   // accelerometer's six poses read 20 °/s RMS, which a 5 s average takes 30 s to forget).
+  // The angle is differenced between the ticks that brought a new reading, over the ticks' own
+  // times. Per tick, a tick without a new reading read the joint as stopped, and in a 160 °/s slew that
+  // one tick put 16 °/s on the 50 ms path (the bench's float 9005 flew 5 s stiff after its slew).
+  // Not over the readings' timestamps: those jitter (bench: 0.24–30 ms apart, 5.8 ms typical), and one
+  // encoder count over 0.24 ms reads 180 °/s. Between new readings the last rate holds.
   if (in.attitude.valid && in.az_servo_ok && mode != Mode::hold) {
-    if (joint_prev_valid_) {
-      const double joint_rate_rps = (in.az_servo.joint_rad - joint_prev_rad_) / dt_s;
-      calm_.update(omega_base.z() + in.az_servo.joint_rate_rps - joint_rate_rps, dt_s);
+    const bool new_reading = !joint_prev_valid_ || in.az_servo.t_mono_ns != joint_prev_reading_ns_;
+    if (new_reading) {
+      if (joint_prev_valid_ && in.t_mono_ns > joint_prev_tick_ns_) {
+        joint_rate_from_angle_rps_ = (in.az_servo.joint_rad - joint_prev_rad_) /
+                                     (static_cast<double>(in.t_mono_ns - joint_prev_tick_ns_) * 1e-9);
+      }
+      joint_prev_rad_ = in.az_servo.joint_rad;
+      joint_prev_reading_ns_ = in.az_servo.t_mono_ns;
+      joint_prev_tick_ns_ = in.t_mono_ns;
     }
-    joint_prev_rad_ = in.az_servo.joint_rad;
+    if (joint_prev_valid_)
+      calm_.update(omega_base.z() + in.az_servo.joint_rate_rps - joint_rate_from_angle_rps_, dt_s);
     joint_prev_valid_ = true;
   } else {
     calm_.reset();
     joint_prev_valid_ = false;
+    joint_rate_from_angle_rps_ = 0.0;
   }
 
   const bool pointing = mode == Mode::acquiring || mode == Mode::tracking;

@@ -105,7 +105,13 @@ class PointingController {
   PaperPid paper_az_;
   PaperPid paper_el_;
   CalmDetector calm_;
-  double joint_prev_rad_ = 0.0;  // the azimuth encoder one tick ago (the calm detector's joint rate)
+  // The azimuth encoder's previous new reading, the tick that brought it, and the joint rate it gave
+  // (the calm detector's input): the servo reads at its own pace (~170 Hz on the bench against the
+  // 200 Hz loop), so one tick in nine brings no new reading and the next brings two.
+  double joint_prev_rad_ = 0.0;
+  std::int64_t joint_prev_reading_ns_ = 0;
+  std::int64_t joint_prev_tick_ns_ = 0;
+  double joint_rate_from_angle_rps_ = 0.0;
   bool joint_prev_valid_ = false;
   Mode previous_mode_ = Mode::init;
   double el_cmd_rad_ = 0.0;

@@ -46,8 +46,16 @@ class GimbalSim {
     in.attitude.valid = attitude_valid;
     in.attitude.q_elev_to_ned = Eigen::Quaterniond(r_elev);
     in.attitude.gyro_elev_rps = gyro;
-    in.az_servo.joint_rad = az_.present_joint_rad();
-    in.az_servo.joint_rate_rps = az_.present_joint_rate_rps();
+    // A fresh encoder reading every tick, unless this tick is one the servo's slower read cycle misses.
+    const bool missed = stale_reading_every > 0 && ticks_ > 0 && ticks_ % stale_reading_every == 0;
+    if (!missed) {
+      // Read at some point in the tick before (its transaction's midpoint), 0–2.4 ms back.
+      last_reading_.t_mono_ns = in.t_mono_ns - (jittered_reading_times ? (ticks_ % 7) * 400'000 : 0);
+      last_reading_.joint_rad = az_.present_joint_rad();
+      last_reading_.joint_rate_rps = az_.present_joint_rate_rps();
+    }
+    in.az_servo = last_reading_;
+    ++ticks_;
     in.target = target;
     in.command = command;
     const ControlOutputs out = controller_.step(in);
@@ -65,9 +73,15 @@ class GimbalSim {
   const models::Mx28Model& az() const { return az_; }
   const models::PwmServoModel& el() const { return el_; }
   bool attitude_valid = true;
-  double true_error_rad = 0.0;  // boresight vs target at the last tick, truth
+  // Every n-th tick the controller gets the previous encoder reading again (the bench's MX-28 reads
+  // at ~170 Hz against the 200 Hz loop: one tick in nine has none); 0 = a reading every tick.
+  int stale_reading_every = 0;
+  bool jittered_reading_times = false;  // the reading's timestamp 0–2.4 ms before the tick
+  double true_error_rad = 0.0;          // boresight vs target at the last tick, truth
 
  private:
+  AzServoState last_reading_{};
+  long ticks_ = 0;
   void apply(const ControlOutputs& out) {
     switch (out.az.mode) {
       case AzCommandMode::velocity:

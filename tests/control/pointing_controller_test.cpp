@@ -168,5 +168,32 @@ TEST(PointingController, CalmDecidedThroughTheSpinCarriesIntoTracking) {
   EXPECT_TRUE(out.az.calm_gains);
 }
 
+// CTL-21: a slew on a calm base keeps the calm gains when the encoder misses ticks. The servo reads
+// slower than the loop (bench: ~170 Hz against 200 Hz), and differenced per tick a missed reading read
+// the slewing joint as stopped: 160 °/s for one tick, 16 °/s on the gust path's 50 ms average, and the
+// bench's float 9005 flew 5 s on the stiff gains after its slew. Differenced between the ticks that
+// bring a reading it does not; nor over the readings' jittering timestamps (a first fix did that, and
+// an encoder count over 0.24 ms read 180 °/s: the bench's float lost its calm gains).
+TEST(PointingController, ASlewWithMissedEncoderReadingsIsNotAGust) {
+  PointingControllerConfig cfg;
+  GimbalSim sim(cfg, BaseMotion{[](double t) { return rot_z(0.2 * kDeg * t); }}, 30.0 * kDeg);
+  sim.stale_reading_every = 9;
+  sim.jittered_reading_times = true;
+  const TargetInput before = fixed_target(1.0, 30.0 * kDeg);
+  const TargetInput after = fixed_target(1.0 + 90.0 * kDeg, 30.0 * kDeg);
+  while (sim.t_s() < 15.0) sim.tick(before);
+  ASSERT_TRUE(sim.tick(before).az.calm_gains);  // calm after the 5 s average and the 5 s dwell
+  double peak_rate_rps = 0.0;
+  int stiff_ticks = 0;
+  while (sim.t_s() < 18.0) {
+    const ControlOutputs out = sim.tick(after);
+    peak_rate_rps = std::max(peak_rate_rps, std::abs(sim.az().joint_rate_rps()));
+    if (!out.az.calm_gains) ++stiff_ticks;
+  }
+  EXPECT_GT(peak_rate_rps, 100.0 * kDeg);  // it did slew fast
+  EXPECT_EQ(stiff_ticks, 0);
+  EXPECT_LT(sim.true_error_rad, 0.5 * kDeg);  // and arrived
+}
+
 }  // namespace
 }  // namespace pointing::control

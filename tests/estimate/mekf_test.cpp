@@ -249,14 +249,17 @@ TEST(Mekf, BiasDriftStatesFollowAThermalRampOnASwingingPayload) {
     *drift_dps2 = drift_sum / drift_n / kDeg;  // mean over the last 100 s
     return std::sqrt(sq_el / n) / kDeg;
   };
-  // Three runs (seed, seed+1, seed+2): one 300 s record varies by ±15 % with the sway's realisation.
+  // Six runs (seed … seed+5): one 300 s record varies by ±15 % with the sway's realisation, and with
+  // three the mean still failed about one run in twenty (40 seeds: ratio up to 1.09 once, the drift
+  // bound missed twice).
+  constexpr int kRuns = 6;
   double with_drift_deg = 0.0, without_deg = 0.0;
   Eigen::Vector3d drift_on = Eigen::Vector3d::Zero(), drift_off = Eigen::Vector3d::Zero();
-  for (std::uint64_t k = 0; k < 3; ++k) {
+  for (std::uint64_t k = 0; k < kRuns; ++k) {
     Eigen::Vector3d d_on, d_off;
-    with_drift_deg += run(seed + k, true, &d_on) / 3.0;
-    without_deg += run(seed + k, false, &d_off) / 3.0;
-    drift_on += d_on / 3.0;
+    with_drift_deg += run(seed + k, true, &d_on) / kRuns;
+    without_deg += run(seed + k, false, &d_off) / kRuns;
+    drift_on += d_on / kRuns;
     drift_off += d_off;
   }
   std::cout << "sway with a 0.001 deg/s^2 ramp: elevation error " << with_drift_deg

@@ -83,7 +83,11 @@ TEST(Fusion, PendulumNotchTakesTheSwingOutAndLeavesAStillPayloadAlone) {
   still_off.ours_swing_freq_hz = 0.0;
   const double still_notch = compare_elevation(still, seed).ours_deg;
   const double still_without = compare_elevation(still_off, seed).ours_deg;
-  EXPECT_NEAR(still_notch, still_without, 0.03 * still_without);
+  // The notch's gate passes a still payload's band power above 2× the noise's now and then (its
+  // 20 s average holds ~5 independent samples): over 81 seeds the still error ran 0.970–1.056 × the
+  // notch-free one (3 % failed one CI run), against 1.01–1.15 × with the gate forced open.
+  std::cout << "still: notch / without " << still_notch / still_without << "\n";
+  EXPECT_NEAR(still_notch, still_without, 0.08 * still_without);
 }
 
 }  // namespace

@@ -15,7 +15,7 @@ endif()
 # `pointing-eval world`: the MEKF on the bench world (tests/bench/world, defined after this folder; a
 # target name resolves at generation).
 add_library(pointing_eval_world STATIC world_estimator_eval.cpp)
-target_link_libraries(pointing_eval_world PUBLIC pointing_options pointing_bench_world pointing_estimate
+target_link_libraries(pointing_eval_world PUBLIC pointing_options pointing_bench_world pointing_estimate pointing_control
                                                  pointing_sensor_models nlohmann_json::nlohmann_json)
 target_compile_definitions(pointing_eval_world PRIVATE POINTING_EVAL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_link_libraries(pointing-eval PRIVATE pointing_eval_world)

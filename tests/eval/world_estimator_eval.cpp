@@ -6,6 +6,7 @@
 #include <numbers>
 #include <vector>
 
+#include "daemon/control/kinematics.hpp"
 #include "daemon/estimate/frames.hpp"
 #include "daemon/estimate/mekf.hpp"
 #include "daemon/sky/wmm.hpp"
@@ -28,27 +29,22 @@ constexpr double kScoreFromS = 30.0;
 constexpr double kFramePeriodS = 5.0;  // the paper's in-flight camera period
 constexpr double kBiasCaptureSigmaRps = 0.01 * kDegToRad;
 constexpr double kAzRateLeadS = 0.036;  // the daemon's position lead at the factory P 850
-// config/bench.toml [estimate] flight_train_length_m = 6.21 (World::swing_length_m).
-constexpr double kSwingFreqHz = 0.2;
 
-// The joints that put the boresight on the target from the true base attitude.
-struct Joints {
-  double az_deg;
-  double el_deg;
-};
-
-Joints ideal_joints(const bench::Truth& truth) {
+// The joints that put the boresight on the target from the true base attitude (the daemon's own
+// inverse kinematics, azimuth nearest the current joint, elevation within 0–85°).
+control::JointAngles ideal_joints(const bench::Truth& truth, double current_az_rad) {
   const Eigen::Matrix3d r_base =
       (estimate::rot_z(truth.base_heading_deg * kDegToRad) *
        estimate::rot_y(truth.base_pitch_deg * kDegToRad) * estimate::rot_x(truth.base_roll_deg * kDegToRad))
           .toRotationMatrix();
-  const Eigen::Vector3d v = r_base.transpose() * truth.target_ned;
-  return {std::atan2(v.y(), v.x()) * kRadToDeg, std::asin(std::clamp(-v.z(), -1.0, 1.0)) * kRadToDeg};
+  return control::inverse(truth.target_ned, r_base, current_az_rad).joints;
 }
 
 estimate::MekfConfig filter_config(const sensors::ImuModelConfig& chip) {
   estimate::MekfConfig c;
-  c.swing_freq_hz = kSwingFreqHz;
+  // config/bench.toml [estimate] flight_train_length_m: the world's train (World::swing_length_m).
+  c.swing_freq_hz =
+      std::sqrt(sensors::kStandardGravityMps2 / bench::World::swing_length_m()) / (2.0 * std::numbers::pi);
   for (int i = 0; i < 3; ++i) {
     c.accel_correction.offset_mps2(i) = 1e-3 * chip.accel_offset_mg(i) * sensors::kStandardGravityMps2;
     c.accel_correction.gain(i) = 1.0 / (1.0 + chip.accel_scale_error(i));
@@ -113,11 +109,10 @@ Result<WorldEstimatorCase, std::string> run_world_estimator(const std::string& s
   az_servo.set_position_gains(0, 0, 850);  // MX-28(2.0) factory D/I/P
 
   world.hold_base_still();
-  const Joints start = ideal_joints(world.truth());
-  double az_goal_unwrapped_deg = start.az_deg;
-  double az_prev_deg = start.az_deg;
-  az_servo.reset(start.az_deg * kDegToRad);
-  world.elevation_servo().reset(std::clamp(start.el_deg, 0.0, 85.0));
+  const control::JointAngles start = ideal_joints(world.truth(), 0.0);
+  double az_goal_rad = start.az_rad;
+  az_servo.reset(start.az_rad);
+  world.elevation_servo().reset(start.el_rad * kRadToDeg);
   double el_cmd_deg = 0.0;
   Eigen::Vector3d rate_sum_rps = Eigen::Vector3d::Zero();
   std::vector<double> el_err;
@@ -128,12 +123,11 @@ Result<WorldEstimatorCase, std::string> run_world_estimator(const std::string& s
   for (std::int64_t k = 0; k < steps; ++k) {
     if (k == pad_steps) world.release_base(kReleaseRampS);
     if (k % kImuDecimation == 0) {
-      const Joints j = ideal_joints(world.truth());
-      az_goal_unwrapped_deg += std::remainder(j.az_deg - az_prev_deg, 360.0);
-      az_prev_deg = j.az_deg;
-      const double lead_deg = -world.base_motion().azimuth.rate_dps * kAzRateLeadS;
-      az_servo.set_goal_position((az_goal_unwrapped_deg + lead_deg) * kDegToRad);
-      el_cmd_deg = std::clamp(j.el_deg, 0.0, 85.0);
+      const control::JointAngles j = ideal_joints(world.truth(), az_goal_rad);
+      az_goal_rad = j.az_rad;
+      const double lead_rad = -world.base_motion().azimuth.rate_dps * kDegToRad * kAzRateLeadS;
+      az_servo.set_goal_position(az_goal_rad + lead_rad);
+      el_cmd_deg = j.el_rad * kRadToDeg;
       world.elevation_servo().set_command(el_cmd_deg, true);
     }
     world.step();

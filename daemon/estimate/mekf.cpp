@@ -38,6 +38,8 @@ void Mekf::set_gyro_bias(const Eigen::Vector3d& bias_rps, double sigma_rps) {
   bias_rps_ = bias_rps;
   bias_preset_ = true;
   bias_preset_sigma_rps_ = sigma_rps;
+  preset_bias_rps_ = bias_rps;
+  preset_at_ns_ = last_t_ns_;
   // The new bias comes from an independent measurement: its error is uncorrelated with the attitude
   // error. Leaving the old (prior-sized) cross-covariance beside a tiny bias variance would make P
   // indefinite and the filter diverge (seen on the bench: a 450 °/s "bias" seconds after a capture).
@@ -106,14 +108,31 @@ void Mekf::set_accel_correction(const AccelCorrection& correction) {
     p_.block<3, 3>(0, 0) += Eigen::Matrix3d::Identity() * shift_rad * shift_rad;
     // The bias states were learned against the old gravity reference: a payload turned through poses
     // (the six-position procedure itself) saw its offsets as a moving tilt, which the bias states
-    // partly absorbed. Widen the tilt-axis components by the rate that error could imply at the tilt
-    // loop's floor, so the accelerometer re-converges them at the loop's pace. Not the component about
-    // the vertical: only the magnetometer observes it, and widened (first version) the heading
-    // wandered 0.4° on the bench for tens of seconds.
-    const double bias_sigma = shift_rad * config_.min_tilt_natural_freq_rps;
-    const Eigen::Vector3d down_body = q_.conjugate() * Eigen::Vector3d::UnitZ();
-    p_.block<3, 3>(3, 3) +=
-        (Eigen::Matrix3d::Identity() - down_body * down_body.transpose()) * bias_sigma * bias_sigma;
+    // partly absorbed.
+    if (bias_preset_) {
+      // A still capture (or the persisted value) is an independent measurement that never saw the
+      // accelerometer: go back to it, with the bias's random walk since then on its variance. (The
+      // first fix, below, re-opened the tilt axes to 0.7 °/s for a 70 mg offset; that turned the
+      // bias hold off — it needs a bias known better than the scale error could corrupt it — so the
+      // slews after the procedure taught it their scale error: 0.4 °/s, held through the
+      // magnetometer spin, and 0.05–0.15° in the first 10 s of the bench's float, EST-21.)
+      const double sigma0 = bias_preset_sigma_rps_;
+      const std::int64_t preset_at_ns = preset_at_ns_;
+      const double elapsed_s = std::max(0.0, static_cast<double>(last_t_ns_ - preset_at_ns) * 1e-9);
+      const double walk = config_.gyro_bias_walk_rps_rts;
+      set_gyro_bias(preset_bias_rps_, std::sqrt(sigma0 * sigma0 + walk * walk * elapsed_s));
+      bias_preset_sigma_rps_ = sigma0;  // the preset keeps its own figures for a later calibration
+      preset_at_ns_ = preset_at_ns;
+    } else {
+      // No independent value: widen the tilt-axis components by the rate that error could imply at the
+      // tilt loop's floor, so the accelerometer re-converges them at the loop's pace. Not the component
+      // about the vertical: only the magnetometer observes it, and widened (first version) the heading
+      // wandered 0.4° on the bench for tens of seconds.
+      const double bias_sigma = shift_rad * config_.min_tilt_natural_freq_rps;
+      const Eigen::Vector3d down_body = q_.conjugate() * Eigen::Vector3d::UnitZ();
+      p_.block<3, 3>(3, 3) +=
+          (Eigen::Matrix3d::Identity() - down_body * down_body.transpose()) * bias_sigma * bias_sigma;
+    }
     // The drift states took in the same errors, and a "ramp" learned over half a minute of poses means
     // nothing: back to their prior (zero, uncorrelated).
     drift_rps2_.setZero();

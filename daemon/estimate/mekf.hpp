@@ -173,6 +173,9 @@ class Mekf final : public AttitudeEstimator {
   bool accel_rejected_ = false;
   bool bias_preset_ = false;
   double bias_preset_sigma_rps_ = 0.0;
+  // The preset itself and when it was given (a new accelerometer calibration returns to it).
+  Eigen::Vector3d preset_bias_rps_ = Eigen::Vector3d::Zero();
+  std::int64_t preset_at_ns_ = 0;
   std::uint32_t accel_rejected_count_ = 0;
   std::uint32_t mag_rejected_count_ = 0;
   int mag_consecutive_rejects_ = 0;

@@ -2,6 +2,7 @@
 // offset/gain fit with its coverage and residual checks, the text form, and the MEKF applying it.
 #include "daemon/estimate/accel_calibration.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -249,6 +250,64 @@ TEST(Mekf, AccelCorrectionRemovesTheZeroGOffsetsTilt) {
   }
   EXPECT_GT(el_err_before, 1.0);
   EXPECT_LT(worst_after, 0.05);
+}
+
+}  // namespace
+}  // namespace pointing::estimate_test
+
+namespace pointing::estimate_test {
+namespace {
+
+TEST(Mekf, ANewAccelCorrectionReturnsToTheCapturedBiasAndHoldsItThroughATurn) {
+  // EST-21. The daemon's ground order: gyro bias captured still, the six-position procedure (its
+  // correction arrives at its end), then the magnetometer spin. Still at 30° on a chip with datasheet
+  // offsets and a 3 % gyro scale error; the captured bias is exact to 0.01 °/s. The correction must
+  // return the bias to the capture (an independent measurement), not re-open it: re-opened (0.7 °/s
+  // for 70 mg) the bias hold is off, and the turn that follows teaches the bias its scale error.
+  ScenarioConfig c;
+  c.imu.accel_offset_mg = Eigen::Vector3d(45.0, -40.0, 70.0);
+  c.imu.accel_scale_error = Eigen::Vector3d(0.02, -0.025, 0.03);
+  c.imu.gyro_scale_error = Eigen::Vector3d(0.03, -0.03, 0.03);
+  c.imu.gyro_bias_dps = Eigen::Vector3d(0.5, -1.0, 0.8);
+  c.imu.gyro_bias_walk_dps_rts = 0.0;  // the chip's own walk would blur what the filter learned
+  constexpr double kTurnStartS = 25.0, kTurnRateRps = 40.0 * kDeg;
+  c.az_joint_rad = [](double t_s) {
+    return std::clamp(t_s - kTurnStartS, 0.0, 2.0 * std::numbers::pi / kTurnRateRps) * kTurnRateRps;
+  };
+  Scenario sc(c, fresh_seed("captured bias after accel correction"));
+  sensors::ImuModel bench_imu(c.imu, 23);
+  const auto cal = estimate::fit_accel_calibration(six_positions(bench_imu), {}).calibration.value();
+
+  estimate::Mekf f;
+  f.set_declination_rad(sc.declination_rad());
+  Eigen::Vector3d captured = Eigen::Vector3d::Zero();
+  ScenarioStep s;
+  double worst_bias_dps = 0.0, worst_el_deg = 0.0;
+  for (int i = 0; i < 200 * 45; ++i) {
+    s = sc.next();
+    f.update_imu(s.imu);
+    if (s.mag) f.update_mag(*s.mag, s.el_joint_rad);
+    if (s.t_s > kTurnStartS) {
+      worst_bias_dps =
+          std::max(worst_bias_dps, (f.estimate().gyro_bias_rps - s.gyro_bias_true_rps).norm() / kDeg);
+      if (s.t_s > kTurnStartS + 11.0)
+        worst_el_deg = std::max(worst_el_deg, std::abs(f.estimate().boresight_el_rad - s.el_true_rad) / kDeg);
+    }
+    if (i == 0) {
+      captured = s.gyro_bias_true_rps + Eigen::Vector3d(0.01, -0.01, 0.01) * kDeg / std::sqrt(3.0);
+      f.set_gyro_bias(captured, 0.01 * kDeg);
+    }
+    if (i == 200 * 20) {
+      f.set_accel_correction(cal.correction);
+      EXPECT_LT((f.estimate().gyro_bias_rps - captured).norm() / kDeg, 1e-9);
+      EXPECT_LT(f.estimate().gyro_bias_sigma_rps / kDeg, 0.015);  // 0.01 °/s and 20 s of walk
+    }
+  }
+  // From the turn on, the bias stays with the capture (0.009–0.021 °/s over 40 fresh seeds; re-opened,
+  // as before EST-21, it reached 0.023–0.088 °/s over 8), and from 2 s after it the elevation is back
+  // (≤ 0.035° over 40).
+  EXPECT_LT(worst_bias_dps, 0.03);
+  EXPECT_LT(worst_el_deg, 0.05);
 }
 
 }  // namespace

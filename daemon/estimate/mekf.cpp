@@ -191,7 +191,11 @@ ImuUpdate Mekf::update_imu(const ImuSample& sample) {
   // noise would (the first version, white above 20 °/s, added nothing in the 20 °/s magnetometer spin
   // and its tilt error came out over ~10 s at the tilt loop's pace). Φ counts over the bias hold
   // just below: from the turn's start to 2 s after its end. Below the hold rate (the sway: 1.35/3.87 °/s RMS,
-  // CONTROL.md §4) nothing is added, or the sway would come in through the accelerometer.
+  // CONTROL.md §4) nothing is added, or the sway would come in through the accelerometer. Φ is the net
+  // (signed) turn per body axis, and the variance follows its largest excursion: turning back undoes a
+  // scale error, so a servo's jitter as it settles after the turn adds nothing. (Counted as ∫|ω|, the
+  // bench's jitter after the magnetometer spin kept the heading's σ at 0.06–0.07° for the 2 s hold,
+  // and the first camera frame took it: EST-22.)
   const double rate = omega.norm();
   // Only a bias known better than the scale error could corrupt it is held (a start on an unknown
   // bias, up to 20 °/s, reads as a fast turn and must still learn it).
@@ -200,12 +204,14 @@ ImuUpdate Mekf::update_imu(const ImuSample& sample) {
     bias_hold_until_ns_ = sample.t_mono_ns + static_cast<std::int64_t>(config_.gyro_bias_hold_s * 1e9);
   }
   if (sample.t_mono_ns < bias_hold_until_ns_) {
-    const Eigen::Vector3d turned_before = turned_rad_;
-    turned_rad_ += omega.cwiseAbs() * dt_s;
+    turned_rad_ += omega * dt_s;
+    const Eigen::Vector3d excursion = turned_rad_.cwiseAbs().cwiseMax(turn_excursion_rad_);
     const double s2 = config_.gyro_scale_sigma * config_.gyro_scale_sigma;
-    p_.diagonal().head<3>() += s2 * (turned_rad_.cwiseAbs2() - turned_before.cwiseAbs2());
+    p_.diagonal().head<3>() += s2 * (excursion.cwiseAbs2() - turn_excursion_rad_.cwiseAbs2());
+    turn_excursion_rad_ = excursion;
   } else {
     turned_rad_.setZero();
+    turn_excursion_rad_.setZero();
   }
 
   // --- Accelerometer as gravity reference.

@@ -165,8 +165,9 @@ class Mekf final : public AttitudeEstimator {
   std::uint64_t accel_updates_ = 0;
   double expected_field_ut_ = 0.0;
   std::int64_t last_t_ns_ = 0;
-  std::int64_t bias_hold_until_ns_ = 0;                   // the bias is held until then (a fast turn)
-  Eigen::Vector3d turned_rad_ = Eigen::Vector3d::Zero();  // |angle| turned per body axis in this turn
+  std::int64_t bias_hold_until_ns_ = 0;                           // the bias is held until then (a fast turn)
+  Eigen::Vector3d turned_rad_ = Eigen::Vector3d::Zero();          // net angle per body axis in this turn
+  Eigen::Vector3d turn_excursion_rad_ = Eigen::Vector3d::Zero();  // its largest |value| so far
   double temp_c_ = 0.0;
   bool initialised_ = false;
   bool heading_valid_ = false;

@@ -106,6 +106,48 @@ TEST(Mekf, AFastTurnDoesNotTeachTheBiasTheGyroScaleError) {
   EXPECT_LT(held.az_deg, 0.3);
 }
 
+TEST(Mekf, AServoSettlingAfterAFastTurnDoesNotKeepTheAttitudeOpen) {
+  // EST-22. 360° at 40 °/s, then the joint settles with a ±0.2° wobble at 2 Hz for the 2 s bias hold
+  // (the bench's MX-28 after a slew: bursts of 1–2 °/s, under the hold rate but inside the hold).
+  // The scale error follows the net turn, so the wobble must not widen the attitude: counted as
+  // ∫|ω| it did, and every magnetometer sample then pulled the heading by its own noise.
+  constexpr double kTurnEndS = 14.0, kSettleS = 2.0;
+  ScenarioConfig c;
+  c.imu.gyro_bias_dps = Eigen::Vector3d(0.3, -0.2, 0.4);
+  c.imu.gyro_scale_error = Eigen::Vector3d(0.03, -0.03, 0.03);
+  c.az_joint_rad = [](double t) {
+    const double turn = std::clamp(t - 5.0, 0.0, 9.0) * 40.0 * kDeg;
+    const double wobble = t > kTurnEndS && t < kTurnEndS + kSettleS
+                              ? 0.2 * kDeg * std::sin(2.0 * std::numbers::pi * 2.0 * (t - kTurnEndS))
+                              : 0.0;
+    return turn + wobble;
+  };
+  Scenario sc(c, fresh_seed("settling after a turn"));
+  estimate::Mekf f;
+  f.set_declination_rad(sc.declination_rad());
+  double sigma_heading_deg = 0.0, err2_sum = 0.0;
+  int err_n = 0;
+  for (int i = 0; i < 200 * 20; ++i) {
+    const ScenarioStep s = sc.next();
+    f.update_imu(s.imu);
+    if (s.mag) f.update_mag(*s.mag, s.el_joint_rad);
+    if (i == 0) f.set_gyro_bias(s.gyro_bias_true_rps, 0.01 * kDeg);
+    if (std::abs(s.t_s - (kTurnEndS + kSettleS)) < 0.0025)
+      sigma_heading_deg = f.estimate().sigma_heading_rad / kDeg;
+    if (s.t_s > kTurnEndS + 1.0 && s.t_s < kTurnEndS + 4.0) {
+      err2_sum += std::pow(errors(f.estimate(), s).az_deg, 2);
+      ++err_n;
+    }
+  }
+  const double err_rms_deg = std::sqrt(err2_sum / err_n);
+  std::cout << "after the turn's settling: heading sigma " << sigma_heading_deg
+            << " deg, az error RMS (1-4 s) " << err_rms_deg << " deg\n";
+  // Seen over 30 fresh seeds: σ 0.036–0.056°, error 0.010–0.090°; with ∫|ω| σ 0.188°, error 0.075–0.147°
+  // (5 seeds). The σ is the contract; the error only has to stay sound.
+  EXPECT_LT(sigma_heading_deg, 0.1);
+  EXPECT_LT(err_rms_deg, 0.12);
+}
+
 // A new magnetometer calibration re-seeds the heading from its first corrected sample and gives the
 // heading that sample's variance, so the next samples average in within seconds (the bench saw a
 // 1.5° heading error decaying over 15 s when the old, tight heading variance was kept).

@@ -304,6 +304,10 @@ MagUpdate Mekf::update_mag(const MagSample& sample, double el_joint_rad) {
   if (!heading_valid_) {
     q_ = (rot_z(innovation) * q_).normalized();
     heading_valid_ = true;
+    // The turn so far no longer counts: its heading error went with the old heading, so what this
+    // turn adds from here (the slew back after the magnetometer spin) widens from zero (EST-22).
+    turned_rad_.setZero();
+    turn_excursion_rad_.setZero();
     // The heading now rests on this one sample: its variance is that sample's, not whatever the
     // filter believed before (else a new calibration's first, noisy sample would be held for tens of
     // seconds). Project the old heading uncertainty out (rows and columns along NED down in the body

@@ -148,6 +148,51 @@ TEST(Mekf, AServoSettlingAfterAFastTurnDoesNotKeepTheAttitudeOpen) {
   EXPECT_LT(err_rms_deg, 0.12);
 }
 
+TEST(Mekf, ASlewAfterTheMagnetometerSpinIsWidenedFromTheReseed) {
+  // EST-22, the daemon's sequence: a 400° spin at 20 °/s with the magnetometer off (its calibration
+  // turn), the new calibration re-seeds the heading, and the gimbal slews 120° back at 60 °/s within
+  // the same bias hold. The slew's scale error (3 %: 3.6°) must widen the heading again, from zero:
+  // left at the spin's excursion (turning back never exceeds it), the filter took the slew's error
+  // as known and the magnetometer worked it off over seconds (bench float 9002: 0.05° at 1 s).
+  constexpr double kSpinEndS = 25.0, kSlewEndS = kSpinEndS + 2.0;
+  ScenarioConfig c;
+  c.imu.gyro_bias_dps = Eigen::Vector3d(0.3, -0.2, 0.4);
+  c.imu.gyro_scale_error = Eigen::Vector3d(0.03, -0.03, 0.03);
+  c.az_joint_rad = [](double t) {
+    const double spin = std::clamp(t - 5.0, 0.0, 20.0) * 20.0 * kDeg;
+    return spin - std::clamp(t - kSpinEndS, 0.0, 2.0) * 60.0 * kDeg;
+  };
+  Scenario sc(c, fresh_seed("slew after the spin"));
+  estimate::Mekf f;
+  f.set_declination_rad(sc.declination_rad());
+  estimate::MagCalibration exact;
+  exact.valid = true;
+  double worst_ratio = 0.0, err2_sum = 0.0;
+  int err_n = 0;
+  for (int i = 0; i < 200 * 32; ++i) {
+    const ScenarioStep s = sc.next();
+    f.update_imu(s.imu);
+    if (i == 0) f.set_gyro_bias(s.gyro_bias_true_rps, 0.01 * kDeg);
+    if (std::abs(s.t_s - kSpinEndS) < 0.0025) f.set_mag_calibration(exact);
+    const bool spinning = s.t_s > 5.0 && s.t_s < kSpinEndS;
+    if (s.mag && !spinning) f.update_mag(*s.mag, s.el_joint_rad);
+    if (s.t_s > kSlewEndS && s.t_s < kSlewEndS + 3.0) {
+      const auto e = f.estimate();
+      const double err_deg = errors(e, s).az_deg;
+      worst_ratio = std::max(worst_ratio, err_deg / (e.sigma_heading_rad / kDeg));
+      err2_sum += err_deg * err_deg;
+      ++err_n;
+    }
+  }
+  const double err_rms_deg = std::sqrt(err2_sum / err_n);
+  std::cout << "after the slew: heading error RMS (0-3 s) " << err_rms_deg << " deg, worst error/sigma "
+            << worst_ratio << "\n";
+  // Seen over 25 fresh seeds: error 0.025–0.102°, error/σ ≤ 3.0. Without the reset at the re-seed:
+  // 1.03–1.12° and 47–49 (6 seeds), the widening being only the spin's excursion.
+  EXPECT_LT(err_rms_deg, 0.2);
+  EXPECT_LT(worst_ratio, 5.0);
+}
+
 // A new magnetometer calibration re-seeds the heading from its first corrected sample and gives the
 // heading that sample's variance, so the next samples average in within seconds (the bench saw a
 // 1.5° heading error decaying over 15 s when the old, tight heading variance was kept).

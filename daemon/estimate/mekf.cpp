@@ -220,6 +220,7 @@ ImuUpdate Mekf::update_imu(const ImuSample& sample) {
     ++accel_rejected_count_;
     return ImuUpdate::accel_rejected;
   }
+  const bool in_fast_turn = sample.t_mono_ns < bias_hold_until_ns_;
   const Eigen::Vector3d up_meas = accel / accel_norm;
   const Eigen::Vector3d up_pred = q_.conjugate() * Eigen::Vector3d(0.0, 0.0, -1.0);
   Eigen::Vector3d residual = up_meas - up_pred;
@@ -237,7 +238,7 @@ ImuUpdate Mekf::update_imu(const ImuSample& sample) {
     // through the band-pass; a still payload then keeps its full accelerometer (no gyro-only band).
     const double alpha_band = std::min(
         1.0, std::max(dt_s / config_.accel_disturbance_avg_s, 1.0 / static_cast<double>(accel_updates_ + 1)));
-    band_power_ += alpha_band * (band.squaredNorm() - band_power_);
+    if (!in_fast_turn) band_power_ += alpha_band * (band.squaredNorm() - band_power_);
     const double noise_band_power = 2.0 * r_accel_noise_ * dt_s * 0.5 * two_zeta_w0;
     swing_weight_ =
         band_power_ > 0.0 ? std::clamp(1.0 - 2.0 * noise_band_power / band_power_, 0.0, 1.0) : 0.0;
@@ -255,10 +256,15 @@ ImuUpdate Mekf::update_imu(const ImuSample& sample) {
   const double expected_power = r_accel_noise_ + 0.5 * hph.trace();
   // A running mean until the averaging time is filled, then exponential: a ramp up from zero would
   // read a swinging start as calm for the first ~20 s and let the string direction in.
-  ++accel_updates_;
-  const double alpha = std::min(
-      1.0, std::max(dt_s / config_.accel_disturbance_avg_s, 1.0 / static_cast<double>(accel_updates_)));
-  innovation_power_ += alpha * (0.5 * residual.squaredNorm() - innovation_power_);
+  // Not in a fast turn and its hold (EST-24): its residuals are the gyro's scale error and the slew,
+  // not sway. Averaged in, the magnetometer spin's left R at 27× the noise for 15 s after it on the
+  // bench (float 9001), and the tilt took the spin's 0.19° out at that slow pace, ringing.
+  if (!in_fast_turn) {
+    ++accel_updates_;
+    const double alpha = std::min(
+        1.0, std::max(dt_s / config_.accel_disturbance_avg_s, 1.0 / static_cast<double>(accel_updates_)));
+    innovation_power_ += alpha * (0.5 * residual.squaredNorm() - innovation_power_);
+  }
   const double excess = std::max(0.0, innovation_power_ - 1.1 * expected_power);
   const double wn = config_.min_tilt_natural_freq_rps;
   const double r_accel_max =

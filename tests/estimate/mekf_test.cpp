@@ -193,6 +193,37 @@ TEST(Mekf, ASlewAfterTheMagnetometerSpinIsWidenedFromTheReseed) {
   EXPECT_LT(worst_ratio, 5.0);
 }
 
+TEST(Mekf, AFastTurnDoesNotReadAsSwayAfterIt) {
+  // EST-24. A still payload, the bias known, then the magnetometer spin (400° at 20 °/s) on a chip
+  // 3 % off. The spin's accelerometer residuals are scale error, not sway: kept out of the sway
+  // average, the accelerometer's weight is back as soon as the hold ends (averaged in, the bench's
+  // R stayed at 27× the noise for 15 s after the spin and the tilt came back at that pace).
+  constexpr double kSpinStartS = 30.0, kSpinEndS = 50.0;
+  ScenarioConfig c;
+  c.imu.gyro_bias_dps = Eigen::Vector3d(0.3, -0.2, 0.4);
+  c.imu.gyro_scale_error = Eigen::Vector3d(0.03, -0.03, 0.03);
+  c.az_joint_rad = [](double t) {
+    return std::clamp(t - kSpinStartS, 0.0, kSpinEndS - kSpinStartS) * 20.0 * kDeg;
+  };
+  Scenario sc(c, fresh_seed("no sway after a turn"));
+  estimate::Mekf f;
+  f.set_declination_rad(sc.declination_rad());
+  double before_rad = 0.0, after_rad = 0.0;
+  for (int i = 0; i < 200 * 56; ++i) {
+    const ScenarioStep s = sc.next();
+    f.update_imu(s.imu);
+    if (s.mag) f.update_mag(*s.mag, s.el_joint_rad);
+    if (i == 0) f.set_gyro_bias(s.gyro_bias_true_rps, 0.01 * kDeg);
+    if (i == 200 * 29) before_rad = f.estimate().accel_disturbance_rad;
+    if (i == 200 * 55) after_rad = f.estimate().accel_disturbance_rad;  // 3 s after the hold
+  }
+  std::cout << "sway average: before the spin " << before_rad / kDeg << " deg, 3 s after the hold " << after_rad / kDeg
+            << " deg\n";
+  // Seen over 30 fresh seeds: 0.99–1.01× (averaged in: 1.047–1.053× on 3); the 20 s average of noise
+  // alone moves by about 1 %.
+  EXPECT_LT(after_rad, 1.025 * before_rad);
+}
+
 // A new magnetometer calibration re-seeds the heading from its first corrected sample and gives the
 // heading that sample's variance, so the next samples average in within seconds (the bench saw a
 // 1.5° heading error decaying over 15 s when the old, tight heading variance was kept).

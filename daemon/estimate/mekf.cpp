@@ -257,7 +257,7 @@ ImuUpdate Mekf::update_imu(const ImuSample& sample) {
   // A running mean until the averaging time is filled, then exponential: a ramp up from zero would
   // read a swinging start as calm for the first ~20 s and let the string direction in.
   // Not in a fast turn and its hold (EST-24): its residuals are the gyro's scale error and the slew,
-  // not sway. Averaged in, the magnetometer spin's left R at 27× the noise for 15 s after it on the
+  // not sway. Averaged in, the magnetometer spin's residuals left R at 27× the noise for 15 s on the
   // bench (float 9001), and the tilt took the spin's 0.19° out at that slow pace, ringing.
   if (!in_fast_turn) {
     ++accel_updates_;

@@ -26,16 +26,23 @@ Eigen::Quaterniond quat_exp(const Eigen::Vector3d& rotvec) {
 // 2nd-order DLPF: equivalent noise bandwidth 1.11 × the −3 dB bandwidth (CONTROL.md §5).
 constexpr double kEnbwFactor = 1.11;
 
+// The |B| gate's expected strength from a calibration: the field its corrected samples are scaled to
+// (the WMM F for the daemon's fits), or 0 (gate off) when it does not say (EST-26).
+double calibrated_field_ut(const MagCalibration& calibration) {
+  return calibration.valid && calibration.field_ut > 0.0 ? calibration.field_ut : 0.0;
+}
 }  // namespace
 
 Mekf::Mekf(const MekfConfig& config) : config_(config) {
   const double sigma_g = config_.accel_noise_density_g_rthz * std::sqrt(kEnbwFactor * config_.accel_dlpf_hz);
   r_accel_noise_ = sigma_g * sigma_g;
   innovation_power_ = r_accel_noise_;
+  expected_field_ut_ = calibrated_field_ut(config_.mag_calibration);
 }
 
 void Mekf::set_mag_calibration(const MagCalibration& calibration) {
   config_.mag_calibration = calibration;
+  expected_field_ut_ = calibrated_field_ut(calibration);
   heading_valid_ = false;
   reset_field_offset();
 }

@@ -145,7 +145,9 @@ class Mekf final : public AttitudeEstimator {
 
   // Start from a known bias (start-up capture or the persisted, temperature-tagged value).
   void set_gyro_bias(const Eigen::Vector3d& bias_rps, double sigma_rps);
-  // Expected field strength for the |B| gate (WMM F or the calibration's); 0 disables the gate.
+  // Expected field strength for the |B| gate; 0 disables the gate. A valid calibration with a field
+  // strength sets it to that (at construction and in set_mag_calibration, EST-26): its corrected
+  // samples are scaled to it.
   void set_expected_field_ut(double field_ut) { expected_field_ut_ = field_ut; }
   // A new calibration invalidates the heading the filter built on the old one (the calibration
   // turn itself was flown on the uncorrected field): the next magnetometer sample re-initialises

@@ -82,7 +82,9 @@ nlohmann::json Daemon::status_json() {
                               {"base_tilt_deg", number_or_null(s.base_tilt_deg)},
                               {"sigma_heading_deg", number_or_null(s.sigma_heading_deg)},
                               {"sigma_tilt_deg", number_or_null(s.sigma_tilt_deg)},
-                              {"declination_deg", number_or_null(s.declination_deg)}}
+                              {"declination_deg", number_or_null(s.declination_deg)},
+                              {"accel_rejected", s.accel_rejected},
+                              {"mag_rejected", s.mag_rejected}}
                        : json();
   j["target"] = (have && s.target_name[0]) ? json{{"name", s.target_name},
                                                   {"az_deg", number_or_null(s.target_az_deg)},

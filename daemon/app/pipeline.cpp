@@ -273,6 +273,8 @@ std::int64_t Pipeline::tick(const TickInfo& info) noexcept {
       std::isfinite(est.sigma_heading_rad) ? est.sigma_heading_rad * kRadToDeg : kNotProduced;
   snap_.sigma_tilt_deg = std::isfinite(est.sigma_tilt_rad) ? est.sigma_tilt_rad * kRadToDeg : kNotProduced;
   snap_.heading_valid = est.heading_valid;
+  snap_.accel_rejected = est.accel_rejected_count;
+  snap_.mag_rejected = est.mag_rejected_count;
   snap_.declination_deg =
       paper_ ? kNotProduced
              : (have_sky_ && sky_.declination_valid ? sky_.declination_rad * kRadToDeg : kNotProduced);

@@ -29,6 +29,10 @@ struct PipelineSnapshot {
   double declination_deg = kNotProduced;
   double gyro_bias_dps = kNotProduced;
   bool heading_valid = false;
+  // Samples the estimator refused since start: accelerometer off 1 g (sway, shock), magnetometer
+  // overflow, field-strength gate (EST-26), too little horizontal field, innovation gate.
+  std::uint32_t accel_rejected = 0;
+  std::uint32_t mag_rejected = 0;
   bool gyro_bias_captured = false;
   bool bias_capture_active = false;
   // Target and error.

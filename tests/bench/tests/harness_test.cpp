@@ -5,6 +5,7 @@
 
 #include <unistd.h>
 #include <array>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -130,6 +131,14 @@ TEST(BenchEndToEnd, RealDaemonShortFloat) {
       // must pass (it never did while the gimbal slewed at once and the held MX-28 hunted).
       EXPECT_EQ(st["calibration"]["gyro_bias_captured"], true) << st["calibration"].dump();
       EXPECT_LT(st["calibration"]["gyro_bias_dps"].get<double>(), 2.0) << "a bias beyond the world's ±1 °/s";
+      // The status shows what the estimator refused. With the calibration scaled to the WMM F the |B|
+      // gate is on (EST-26) and must take the calibrated Earth field: refusing it would cost every
+      // sample (75 Hz), not a stray one.
+      const auto& att = st["attitude"];
+      for (const char* count : {"mag_rejected", "accel_rejected"}) {
+        ASSERT_TRUE(att.contains(count) && att[count].is_number_unsigned()) << count << ": " << att.dump();
+      }
+      EXPECT_LT(att["mag_rejected"].get<std::uint32_t>(), 75u) << att.dump();
       // Float is calm (0.2 °/s base spin): after the detector's 5 s average and 10 s dwell the
       // daemon has switched the MX-28 to the calm position gains of config/bench.toml.
       EXPECT_EQ(st["devices"]["azimuth"]["calm_gains"], true) << st["devices"]["azimuth"].dump();

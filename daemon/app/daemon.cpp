@@ -83,6 +83,7 @@ nlohmann::json Daemon::status_json() {
                               {"sigma_heading_deg", number_or_null(s.sigma_heading_deg)},
                               {"sigma_tilt_deg", number_or_null(s.sigma_tilt_deg)},
                               {"declination_deg", number_or_null(s.declination_deg)},
+                              {"inclination_deg", number_or_null(s.inclination_deg)},
                               {"accel_rejected", s.accel_rejected},
                               {"mag_rejected", s.mag_rejected}}
                        : json();

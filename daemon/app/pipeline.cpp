@@ -275,9 +275,8 @@ std::int64_t Pipeline::tick(const TickInfo& info) noexcept {
   snap_.heading_valid = est.heading_valid;
   snap_.accel_rejected = est.accel_rejected_count;
   snap_.mag_rejected = est.mag_rejected_count;
-  snap_.declination_deg =
-      paper_ ? kNotProduced
-             : (have_sky_ && sky_.declination_valid ? sky_.declination_rad * kRadToDeg : kNotProduced);
+  snap_.declination_deg = std::isfinite(est.declination_rad) ? est.declination_rad * kRadToDeg : kNotProduced;
+  snap_.inclination_deg = std::isfinite(est.inclination_rad) ? est.inclination_rad * kRadToDeg : kNotProduced;
   snap_.gyro_bias_dps = est.gyro_bias_rps.norm() * kRadToDeg;
   copy_text(snap_.target_name, sizeof(snap_.target_name), have_sky_ ? sky_.target_name : "");
   snap_.target_az_deg = target_ok ? place.az_deg : kNotProduced;

@@ -26,7 +26,10 @@ struct PipelineSnapshot {
   double base_tilt_deg = kNotProduced;
   double sigma_heading_deg = kNotProduced;
   double sigma_tilt_deg = kNotProduced;
+  // The estimator's field model (estimate::AttitudeEstimate): the WMM's declination and inclination
+  // for ours, the configured constant declination and no inclination for the paper's.
   double declination_deg = kNotProduced;
+  double inclination_deg = kNotProduced;
   double gyro_bias_dps = kNotProduced;
   bool heading_valid = false;
   // Samples the estimator refused since start: accelerometer off 1 g (sway, shock), magnetometer

@@ -29,6 +29,11 @@ struct AttitudeEstimate {
   std::uint32_t accel_rejected_count = 0;
   std::uint32_t mag_rejected_count = 0;
   double accel_disturbance_rad = 0.0;  // RMS accelerometer-vs-gyro disagreement (sway), slow average
+  // The field model the estimator is using now (so the status shows what reached it, not what the sky
+  // layer published): declination (the WMM's, or the paper's constant), and the inclination it takes
+  // the field's direction against; NaN when it uses none.
+  double declination_rad = 0.0;
+  double inclination_rad = 0.0;
 };
 
 enum class ImuUpdate : std::uint8_t { ok, initialised, accel_rejected, bad_dt };

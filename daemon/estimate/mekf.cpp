@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "daemon/estimate/frames.hpp"
 
@@ -456,6 +457,10 @@ AttitudeEstimate Mekf::estimate() const {
   e.accel_rejected_count = accel_rejected_count_;
   e.mag_rejected_count = mag_rejected_count_;
   e.accel_disturbance_rad = std::sqrt(std::max(0.0, innovation_power_));
+  e.declination_rad = config_.declination_rad;
+  e.inclination_rad = inclination_valid_ && config_.mag_tilt_reference
+                          ? inclination_rad_
+                          : std::numeric_limits<double>::quiet_NaN();
   return e;
 }
 

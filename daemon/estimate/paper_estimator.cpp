@@ -72,6 +72,8 @@ AttitudeEstimate PaperEstimator::estimate() const {
   e.initialised = initialised_;
   e.heading_valid = heading_valid_;
   e.mag_rejected_count = mag_rejected_;
+  e.declination_rad = config_.declination_rad;                   // constant (the paper's)
+  e.inclination_rad = std::numeric_limits<double>::quiet_NaN();  // heading only
   return e;
 }
 

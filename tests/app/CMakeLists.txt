@@ -9,3 +9,4 @@ if(TARGET pointing_sensor_models)
   pointing_add_test(NAME accel_calibration_service_tests SOURCES accel_calibration_service_test.cpp
                     LIBS pointing_app pointing_sensor_models)
 endif()
+pointing_add_test(NAME pipeline_tests SOURCES pipeline_sky_test.cpp LIBS pointing_app)

@@ -1,0 +1,105 @@
+// The sky layer's field model reaches the estimator through the RT pipeline (Pipeline::refresh_sky):
+// our MEKF takes the WMM's declination for the heading and its inclination for the field's direction
+// as a tilt reference (EST-25); the paper's keeps its constant declination and no inclination. The
+// status snapshot reports what the estimator uses (estimate::AttitudeEstimate), so these tests see
+// the value arrive, not the value the sky layer published.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+#include <numbers>
+
+#include "daemon/app/pipeline.hpp"
+
+namespace pointing::app {
+namespace {
+
+constexpr std::int64_t kPeriodNs = 5'000'000;  // 200 Hz
+
+SkySnapshot wmm_snapshot(double declination_deg, double inclination_deg) {
+  SkySnapshot s;
+  s.declination_valid = true;
+  s.declination_rad = declination_deg * std::numbers::pi / 180.0;
+  s.inclination_deg = inclination_deg;
+  return s;
+}
+
+class PipelineSky : public ::testing::Test {
+ protected:
+  void start(config::Algorithms algorithms) {
+    config_.daemon.algorithms = algorithms;
+    pipeline_ = std::make_unique<Pipeline>(*queues_, config_, &sky_, nullptr);
+  }
+  // One tick with one level IMU sample (the estimator's attitude initialises from it).
+  PipelineSnapshot tick() {
+    info_.t_wake_ns += kPeriodNs;
+    ++info_.tick;
+    ImuSample imu{};
+    imu.t_mono_ns = info_.t_wake_ns - 1'000'000;
+    imu.accel_mps2 = {0.0, 0.0, -9.80665};
+    queues_->imu.push(imu);
+    pipeline_->tick(info_);
+    AzServoCommand az;
+    while (queues_->az_commands.pop(az)) {
+    }
+    ElServoCommand el;
+    while (queues_->el_commands.pop(el)) {
+    }
+    PipelineSnapshot s;
+    EXPECT_TRUE(pipeline_->snapshot(s));
+    return s;
+  }
+
+  std::unique_ptr<PipelineQueues> queues_ = std::make_unique<PipelineQueues>();
+  config::DaemonConfig config_;
+  Seqlock<SkySnapshot> sky_;
+  TickInfo info_{1'000'000'000, 0, kPeriodNs, 0};
+  std::unique_ptr<Pipeline> pipeline_;
+};
+
+TEST_F(PipelineSky, OurEstimatorTakesTheWmmDeclinationAndInclination) {
+  start(config::Algorithms::ours);
+  // WMM2025 at the bench's site: declination −1.36°, dip 15°.
+  sky_.store(wmm_snapshot(-1.36, 15.0));
+  PipelineSnapshot s = tick();
+  EXPECT_NEAR(s.declination_deg, -1.36, 1e-9);
+  EXPECT_NEAR(s.inclination_deg, 15.0, 1e-9);
+  // A new position (the GPS moved the WMM's field): the next tick carries it over.
+  sky_.store(wmm_snapshot(4.5, 62.0));
+  s = tick();
+  EXPECT_NEAR(s.declination_deg, 4.5, 1e-9);
+  EXPECT_NEAR(s.inclination_deg, 62.0, 1e-9);
+}
+
+TEST_F(PipelineSky, AnInvalidFieldModelLeavesTheLastOneInPlace) {
+  start(config::Algorithms::ours);
+  sky_.store(wmm_snapshot(-1.36, 15.0));
+  tick();
+  SkySnapshot no_field = wmm_snapshot(30.0, 80.0);
+  no_field.declination_valid = false;  // e.g. no position yet, or the WMM file failed to load
+  sky_.store(no_field);
+  const PipelineSnapshot s = tick();
+  EXPECT_NEAR(s.declination_deg, -1.36, 1e-9);
+  EXPECT_NEAR(s.inclination_deg, 15.0, 1e-9);
+}
+
+TEST_F(PipelineSky, TheInclinationIsUnusedWhenTheMagneticTiltReferenceIsOff) {
+  config_.estimate.ours.mag_tilt_reference = false;  // [estimate] magnetic_tilt_reference = false
+  start(config::Algorithms::ours);
+  sky_.store(wmm_snapshot(-1.36, 15.0));
+  const PipelineSnapshot s = tick();
+  EXPECT_NEAR(s.declination_deg, -1.36, 1e-9);
+  EXPECT_TRUE(std::isnan(s.inclination_deg));
+}
+
+TEST_F(PipelineSky, ThePaperEstimatorKeepsItsConstantDeclination) {
+  config_.sky.paper_declination_deg = -1.55;
+  start(config::Algorithms::paper);
+  sky_.store(wmm_snapshot(4.5, 62.0));
+  const PipelineSnapshot s = tick();
+  EXPECT_NEAR(s.declination_deg, -1.55, 1e-9);
+  EXPECT_TRUE(std::isnan(s.inclination_deg)) << "the paper's heading uses no inclination";
+}
+
+}  // namespace
+}  // namespace pointing::app

@@ -4,7 +4,7 @@
 // usage: pointing-bench [--scenario NAME[,NAME...]] [--duration S] [--seed N] [--out DIR]
 //                       [--sides ours,paper] [--daemon PATH] [--config FILE]... [--dxl-protocol 1|2]
 //                       [--no-plots] [--fault T:NAME]... [--no-calibration] [--calibration-timeout S]
-//                       [--no-accel-calibration]
+//                       [--no-accel-calibration] [--calibrate-in-motion]
 #include <sched.h>
 #include <unistd.h>
 
@@ -66,6 +66,7 @@ int usage() {
       "                      [--sides ours,paper] [--daemon PATH] [--config FILE]...\n"
       "                      [--dxl-protocol 1|2] [--no-plots] [--fault T:NAME]...\n"
       "                      [--no-calibration] [--calibration-timeout S] [--no-accel-calibration]\n"
+      "                      [--calibrate-in-motion]\n"
       "faults: imu_silent imu_back imu_brownout hmc_silent hmc_back dxl_silent dxl_back\n"
       "        dxl_power_cycle gps_hangup gps_back\n"
       "scenarios: ground ground-moon ground-sirius ground-jupiter float turbulent tethered acquire\n");
@@ -86,6 +87,7 @@ int main(int argc, char** argv) {
   bool plots = true;
   bool calibrate = true;
   bool accel_calibrate = true;
+  bool calibrate_in_motion = false;
   double calibration_timeout_s = 60.0;
   std::vector<std::pair<double, std::string>> faults;
   for (int i = 1; i < argc; ++i) {
@@ -117,6 +119,8 @@ int main(int argc, char** argv) {
         calibrate = false;
       else if (a == "--no-accel-calibration")
         accel_calibrate = false;
+      else if (a == "--calibrate-in-motion")
+        calibrate_in_motion = true;
       else if (a == "--calibration-timeout")
         calibration_timeout_s = std::stod(value());
       else if (a == "--fault") {
@@ -166,6 +170,7 @@ int main(int argc, char** argv) {
       so.dxl_protocol = dxl_protocol;
       so.calibrate = calibrate;
       so.accel_calibrate = accel_calibrate;
+      so.calibrate_in_motion = calibrate_in_motion;
       so.unit_dir = out / "unit";  // one unit per bench invocation (one seed): calibrated once
       so.calibration_timeout_s = calibration_timeout_s;
       std::fprintf(stderr, "pointing-bench: %s / %s: %.0f s in real time ...\n", name.c_str(), side.c_str(),

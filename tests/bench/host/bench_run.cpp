@@ -103,8 +103,21 @@ SideReport run_side(const SideOptions& o, const sky::WmmModel& wmm) {
   // Every status reply in the window, one JSON object a line with the window time: the daemon's own
   // view (state, estimate, its pointing error) beside truth.csv.
   std::ofstream status_log(o.out_dir / "status.jsonl");
-  csv << "t_s,error_deg,boresight_az_deg,boresight_el_deg,target_az_deg,target_el_deg,base_heading_deg,"
-         "base_pitch_deg,base_roll_deg,az_joint_deg,el_joint_deg\n";
+  constexpr const char* kTruthHeader =
+      "t_s,error_deg,boresight_az_deg,boresight_el_deg,target_az_deg,target_el_deg,base_heading_deg,"
+      "base_pitch_deg,base_roll_deg,az_joint_deg,el_joint_deg\n";
+  csv << kTruthHeader;
+  auto truth_row = [](double t_s, const Truth& tr) {
+    return fmt::format("{:.3f},{:.5f},{:.5f},{:.5f},{:.5f},{:.5f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f}\n", t_s,
+                       tr.error_deg, tr.boresight_az_deg, tr.boresight_el_deg, tr.target_az_deg,
+                       tr.target_el_deg, tr.base_heading_deg, tr.base_pitch_deg, tr.base_roll_deg,
+                       tr.az_joint_deg, tr.el_joint_deg);
+  };
+  // The pre-flight phase's truth (accelerometer poses, the calibration turn), kept outside the report:
+  // what the window opens on is decided there. Written at the window's start as truth_preflight.csv,
+  // its times relative to the window's start (negative).
+  std::vector<std::pair<double, Truth>> preflight_truth;
+  double next_preflight_record_s = 0.0;
   nlohmann::json last_status;
   double max_lag_s = 0.0;
   const std::int64_t t0 = mono_now_ns();
@@ -135,6 +148,10 @@ SideReport run_side(const SideOptions& o, const sky::WmmModel& wmm) {
     world.release_base(kMotionRampS);
     phase = Phase::window;
     window_start_s = t_s;
+    std::ofstream preflight_csv(o.out_dir / "truth_preflight.csv");
+    preflight_csv << kTruthHeader;
+    for (const auto& [t_world_s, tr] : preflight_truth) preflight_csv << truth_row(t_world_s - t_s, tr);
+    preflight_truth.clear();
     next_status_s = o.status_period_s;
     host.set_gps_last_fix_replay(false);
   };
@@ -156,6 +173,10 @@ SideReport run_side(const SideOptions& o, const sky::WmmModel& wmm) {
     host.feed(world);
     const Truth& tr = world.truth();
     if (phase != Phase::window) {
+      if (tr.t_s + 1e-9 >= next_preflight_record_s) {
+        next_preflight_record_s += o.record_period_s;
+        preflight_truth.emplace_back(tr.t_s, tr);
+      }
       if (tr.t_s < next_preflight_poll_s) continue;
       next_preflight_poll_s = tr.t_s + kPreflightPollS;
       if (auto ended = daemon->poll()) {
@@ -179,7 +200,7 @@ SideReport run_side(const SideOptions& o, const sky::WmmModel& wmm) {
           phase_start_s = tr.t_s;
           accel = std::make_unique<AccelSixPosition>(world, sock.string());
         } else if (settled && o.calibrate) {
-          world.release_base(kMotionRampS);
+          if (o.calibrate_in_motion) world.release_base(kMotionRampS);
           status_request(sock.string(), R"({"cmd":"calibrate"})", 500);
           phase = Phase::calibrating;
           phase_start_s = tr.t_s;
@@ -223,7 +244,13 @@ SideReport run_side(const SideOptions& o, const sky::WmmModel& wmm) {
               finished ? cal["last_result"].get<std::string>()
                        : fmt::format("timeout: not finished after {:.0f} s", o.calibration_timeout_s);
           side.calibration_ok = finished && side.calibration_result->rfind("ok", 0) == 0;
-          start_window(tr.t_s);
+          if (o.calibrate_in_motion) {
+            start_window(tr.t_s);
+          } else {  // launch: the scenario's motion fades in, then the window
+            world.release_base(kMotionRampS);
+            phase = Phase::fading_in;
+            phase_start_s = tr.t_s;
+          }
         }
       }
       continue;
@@ -232,10 +259,7 @@ SideReport run_side(const SideOptions& o, const sky::WmmModel& wmm) {
     if (t_s + 1e-9 >= next_record_s) {
       next_record_s += o.record_period_s;
       series.push_back(TruthSample{t_s, tr.error_deg, tr.boresight_ned, tr.target_ned});
-      csv << fmt::format("{:.3f},{:.5f},{:.5f},{:.5f},{:.5f},{:.5f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f}\n",
-                         t_s, tr.error_deg, tr.boresight_az_deg, tr.boresight_el_deg, tr.target_az_deg,
-                         tr.target_el_deg, tr.base_heading_deg, tr.base_pitch_deg, tr.base_roll_deg,
-                         tr.az_joint_deg, tr.el_joint_deg);
+      csv << truth_row(t_s, tr);
     }
     if (daemon && t_s >= next_status_s) {
       next_status_s += o.status_period_s;

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <unistd.h>
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <cstdio>
@@ -81,6 +82,36 @@ TEST(BenchHarness, StandInDaemonEndToEnd) {
     int rows = -1;  // header
     while (std::getline(truth, line)) ++rows;
     EXPECT_NEAR(rows, 400, 2);
+  }
+  // The calibration turn is flown on the still launch pad; the scenario's motion fades in over the
+  // 5 s after it, before the window (truth_preflight.csv, times relative to the window's start).
+  {
+    std::ifstream truth(out / "ours" / "truth_preflight.csv");
+    std::string line;
+    ASSERT_TRUE(std::getline(truth, line)) << "no truth_preflight.csv";
+    double first_t_s = 0.0, last_t_s = -1e9, still_roll_deg = 0.0, moved_deg = 0.0;
+    bool first = true;
+    while (std::getline(truth, line)) {
+      double v[11];
+      ASSERT_EQ(std::sscanf(line.c_str(), "%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf", &v[0], &v[1], &v[2],
+                            &v[3], &v[4], &v[5], &v[6], &v[7], &v[8], &v[9], &v[10]),
+                11)
+          << line;
+      const double t_s = v[0], pitch_deg = v[7], roll_deg = v[8];
+      if (first) first_t_s = t_s;
+      first = false;
+      last_t_s = t_s;
+      if (t_s < -5.0) {
+        still_roll_deg = std::max({still_roll_deg, std::abs(pitch_deg), std::abs(roll_deg)});
+      } else {
+        moved_deg = std::max({moved_deg, std::abs(pitch_deg), std::abs(roll_deg)});
+      }
+    }
+    EXPECT_LT(first_t_s, -5.0) << "the pre-flight phase is shorter than the fade-in";
+    EXPECT_GT(last_t_s, -0.02);
+    EXPECT_LT(last_t_s, 0.0);
+    EXPECT_EQ(still_roll_deg, 0.0) << "the base moved before the fade-in (during the calibration)";
+    EXPECT_GT(moved_deg, 0.01) << "the scenario's motion did not fade in before the window";
   }
   // The paper side's overlay reached the process.
   EXPECT_TRUE(fs::exists(out / "paper" / "status.json"));

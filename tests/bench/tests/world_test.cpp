@@ -2,6 +2,7 @@
 // accelerometer, field, track, servo wiring, determinism.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <numbers>
@@ -133,6 +134,31 @@ TEST(World, GroundPoseTurnsThePayloadConsistently) {
   EXPECT_LT((w.base_pose() - Eigen::Matrix3d::Identity()).norm(), 1e-12);
   // (The torque-off MX-28's joint is dragged a few µrad by the turn's reaction.)
   EXPECT_LT(Eigen::AngleAxisd(r_start.transpose() * w.truth().r_elev_to_ned).angle(), 1e-4);
+}
+
+// The launch pad's release: the azimuth spin fades in from where its random walk is at release, so
+// the heading starts moving at the scenario's own rate. Fading its angle in from 0 instead swept the
+// heading through that angle within the ramp (float 9003 on the bench: 6° in 4 s, 10× the float's
+// 0.2 °/s RMS), and the daemon flew the window's first seconds on its stiff gains.
+TEST(World, ReleaseFadesTheSpinInFromWhereItIs) {
+  World w(scenario("float", 7), 7, wmm());
+  w.hold_base_still();
+  w.azimuth_servo().set_mode(models::Mx28Mode::torque_off);
+  while (w.truth().t_s < 80.0) w.step();  // the pre-flight phase: ~80 s on the bench
+  const double a_release_deg = w.base_motion().azimuth.angle_deg;
+  ASSERT_GT(std::abs(a_release_deg), 3.0) << "pick a seed whose spin has wandered off 0 at release";
+  const double heading_release_deg = w.truth().base_heading_deg;
+  w.release_base(5.0);
+  double max_shift_deg = 0.0, max_spin_deg = 0.0;
+  while (w.truth().t_s < 85.0) {
+    w.step();
+    max_shift_deg = std::max(
+        max_shift_deg, std::abs(std::remainder(w.truth().base_heading_deg - heading_release_deg, 360.0)));
+    max_spin_deg = std::max(max_spin_deg, std::abs(w.base_motion().azimuth.angle_deg - a_release_deg));
+  }
+  // |s·(a − a_release)| ≤ |a − a_release|: no more than the spin itself moved in those 5 s.
+  EXPECT_LE(max_shift_deg, max_spin_deg + 1e-9);
+  EXPECT_LT(max_shift_deg, 0.5 * std::abs(a_release_deg));
 }
 
 // CONTROL.md §5: on a swinging train the accelerometer follows the string. The roll seen by the

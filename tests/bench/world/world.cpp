@@ -145,6 +145,7 @@ void World::release_base(double ramp_s) {
   if (!base_held()) return;
   motion_gain_start_s_ = truth_.t_s;
   motion_gain_ramp_s_ = std::max(ramp_s, 0.0);
+  azimuth_at_release_deg_ = disturbance_.current().azimuth.angle_deg;
 }
 
 World::MotionGain World::motion_gain() const {
@@ -172,6 +173,7 @@ disturbance::AxisSample scaled_axis(const disturbance::AxisSample& a, double s, 
 void World::update_kinematics() {
   const MotionGain g = motion_gain();
   disturbance::Sample d = disturbance_.current();
+  d.azimuth.angle_deg -= azimuth_at_release_deg_;  // header: the spin fades in from where it is
   d.azimuth = scaled_axis(d.azimuth, g.s, g.s_dot, g.s_ddot);
   d.elevation = scaled_axis(d.elevation, g.s, g.s_dot, g.s_ddot);
   d.tilt = scaled_axis(d.tilt, g.s, g.s_dot, g.s_ddot);

@@ -85,8 +85,11 @@ class World {
   // a daemon powered on before launch can capture its gyro bias at rest. release_base(T) then fades
   // the scenario's motion in over T seconds with a raised-cosine gain s(t): every angle a becomes s·a
   // and its rate and acceleration follow by the product rule, so the gyro, the accelerometer and the
-  // attitude stay consistent (no teleport). ⚠ A bench device, not flight physics: a real flight
-  // passes through launch and ascent before it reaches the scenario's state.
+  // attitude stay consistent (no teleport). The azimuth spin fades in from where it is at release
+  // (s·(a − a_release)): its angle is a random walk that may be many degrees from 0 after a long hold,
+  // and s·a would sweep the heading there within the ramp (float seed 9003: 6° in 4 s, 2 °/s against
+  // the scenario's 0.2 °/s RMS; the daemon read it as motion). ⚠ A bench device, not flight physics:
+  // a real flight passes through launch and ascent before it reaches the scenario's state.
   void hold_base_still() { motion_gain_start_s_ = -1.0; }
   void release_base(double ramp_s);
   bool base_held() const { return motion_gain_start_s_ < 0.0; }
@@ -127,6 +130,7 @@ class World {
   MotionGain motion_gain() const;
   double motion_gain_start_s_ = 0.0;  // < 0: held still; else the release time
   double motion_gain_ramp_s_ = 0.0;
+  double azimuth_at_release_deg_ = 0.0;  // the spin's angle at release, taken off while it fades in
   Eigen::Matrix3d pose_from_ = Eigen::Matrix3d::Identity();  // pose_base(): P(t) = from·exp(u(t)·θ·axis)
   Eigen::Vector3d pose_axis_ = Eigen::Vector3d::UnitZ();
   double pose_angle_rad_ = 0.0;

@@ -75,6 +75,7 @@ SideReport run_side(const SideOptions& o, const sky::WmmModel& wmm) {
     }
   }
 
+  const bool calibrate_in_motion = o.calibrate_in_motion || o.scenario.calibrate_in_motion;
   DeviceHostOptions ho;
   ho.out_dir = o.out_dir;
   ho.dxl_protocol = o.dxl_protocol;
@@ -200,7 +201,7 @@ SideReport run_side(const SideOptions& o, const sky::WmmModel& wmm) {
           phase_start_s = tr.t_s;
           accel = std::make_unique<AccelSixPosition>(world, sock.string());
         } else if (settled && o.calibrate) {
-          if (o.calibrate_in_motion) world.release_base(kMotionRampS);
+          if (calibrate_in_motion) world.release_base(kMotionRampS);
           status_request(sock.string(), R"({"cmd":"calibrate"})", 500);
           phase = Phase::calibrating;
           phase_start_s = tr.t_s;
@@ -244,7 +245,7 @@ SideReport run_side(const SideOptions& o, const sky::WmmModel& wmm) {
               finished ? cal["last_result"].get<std::string>()
                        : fmt::format("timeout: not finished after {:.0f} s", o.calibration_timeout_s);
           side.calibration_ok = finished && side.calibration_result->rfind("ok", 0) == 0;
-          if (o.calibrate_in_motion) {
+          if (calibrate_in_motion) {
             start_window(tr.t_s);
           } else {  // launch: the scenario's motion fades in, then the window
             world.release_base(kMotionRampS);

@@ -30,7 +30,8 @@ struct SideOptions {
   // Where that turn is flown. The socket is reachable only on the ground (no radio link in flight), so
   // by default on the still launch pad, the scenario's motion fading in after it (then the window).
   // True: with the scenario's motion already on (the turbulent swing corrupts the fit and leaves the
-  // window opening on the turn's tilt error; tests/bench/README.md), kept to measure that case.
+  // window opening on the turn's tilt error; tests/bench/README.md), kept to measure that case. The
+  // acquire scenario always does (Scenario::calibrate_in_motion).
   bool calibrate_in_motion = false;
   // The accelerometer's six-position ground calibration (tests/bench/host/accel_procedure.hpp). It
   // belongs to the unit, not to a flight: the first side flown with a seed runs it through the daemon's

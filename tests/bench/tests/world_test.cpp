@@ -225,5 +225,13 @@ TEST(Scenario, DatesAreTheScenariosAndNamesAreChecked) {
   EXPECT_DOUBLE_EQ(make_scenario("float", 1, 42.0)->duration_s, 42.0);
 }
 
+// The pre-flight turn is flown on the still launch pad, but acquire's window is the search that
+// starts as the turn ends.
+TEST(Scenario, OnlyAcquireCalibratesInMotion) {
+  for (const std::string& name : scenario_names()) {
+    EXPECT_EQ(scenario(name).calibrate_in_motion, name == "acquire") << name;
+  }
+}
+
 }  // namespace
 }  // namespace pointing::bench

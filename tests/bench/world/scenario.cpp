@@ -100,6 +100,7 @@ Result<Scenario, std::string> make_scenario(const std::string& name, std::uint64
       s.track.ceiling_m = 30'000.0;
       s.track.drift_east_mps = 10.0;
       s.disturbance = name == "acquire" ? disturbance::float_spec() : disturbance::turbulent_spec();
+      s.calibrate_in_motion = name == "acquire";
     } else {
       // Tethered (paper Appendix C): ~200 m tether, 7 m to the payload; gusts; ground hits.
       s.duration_s = 600.0;

@@ -44,6 +44,11 @@ struct Scenario {
   // The paper's camera cadence for the stability metric: 1.5 s on the ground, 5 s in flight
   // (paper §"Performance tests", ground test and tethered flights).
   double camera_period_s = 5.0;
+  // The pre-flight magnetometer turn with the scenario's motion on, the window opening as it ends
+  // (tests/bench/README.md, pre-flight phase). Set for acquire only: its window is the search for the
+  // target, which starts as the turn ends, and its float-level motion does not spoil the turn's fit.
+  // Every other scenario turns on the still launch pad and opens after the motion has faded in.
+  bool calibrate_in_motion = false;
   // Optional fault injections for the reliability issue: (time s, fault name) pairs the host applies.
   std::vector<std::pair<double, std::string>> faults;
 };

@@ -67,7 +67,9 @@ struct MekfConfig {
   // 1e-5 °/s²/√s (⚠ a ramp that changes over tens of minutes, as the payload's temperature does in
   // ascent) — kGyroBiasDrift*. Off by default: on the bench they and the 0.10 rad/s floor they allow
   // took turbulent stability 0.56° → 0.44° but float 0.037° / 0.042° → 0.096° / 0.147° (seed 9003;
-  // daemon/estimate/README.md EST-17). `[estimate] gyro_bias_drift_states = true`.
+  // daemon/estimate/README.md EST-17). With the bench's turn on the launch pad (2026-12-18) float no
+  // longer pays, but turbulent gains nothing either (mean stability over six seeds 0.568° against
+  // 0.532°; tests/bench/README.md). `[estimate] gyro_bias_drift_states = true`.
   double gyro_bias_drift_sigma_rps2 = 0.0;
   double gyro_bias_drift_walk_rps2_rts = 0.0;
   // Gyro sensitivity tolerance ±3 % (PS-MPU-6000A §6.1), as a 1σ scale uncertainty.

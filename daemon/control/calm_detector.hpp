@@ -30,13 +30,23 @@ struct CalmDetectorConfig {
   double lowpass_s = 1.0;
   double averaging_s = 5.0;  // one pendulum period (CONTROL.md §4: 0.2 Hz)
   double dwell_s = 5.0;      // with the average: two pendulum periods of quiet before the soft gains
+  // The gyro's sensitivity tolerance, ±3 % (PS-MPU-6000A §6.1; MekfConfig::gyro_scale_sigma): while
+  // the stage itself turns (the magnetometer turn: 18–20 °/s), gyro minus encoder reads up to 3 % of
+  // that turn as base motion, 0.6 °/s, which took a chip near its tolerance over the 1 °/s `enter`
+  // (bench float 9003/9005/9006: stiff through the turn, calm only 7–9 s after it). The RMS tests
+  // allow that much (the stage's own rate low-passed, times this); a stabilised stage turns slowly,
+  // so in tracking it changes nothing.
+  double gyro_scale_tolerance = 0.03;
 };
 
 class CalmDetector {
  public:
   explicit CalmDetector(const CalmDetectorConfig& config = {}) : cfg_(config) {}
-  // One control tick: the base's azimuth rate (above) and the tick length.
-  bool update(double base_az_rate_rps, double dt_s);
+  // One control tick: the base's azimuth rate (above), the tick length, the stage's own rate about the
+  // azimuth axis (the gyro's, for the scale allowance), and whether the spike tests are blanked (the
+  // controller's own turn starting and stopping: gyro and encoder time a step in rate differently).
+  bool update(double base_az_rate_rps, double dt_s, double stage_az_rate_rps = 0.0,
+              bool spikes_blanked = false);
   bool calm() const { return calm_; }
   double rms_rps() const;
   // Forget the history (an operator hold, a lost attitude or servo): start stiff.
@@ -46,6 +56,7 @@ class CalmDetector {
   CalmDetectorConfig cfg_;
   double filtered_rps_ = 0.0;
   double fast_filtered_rps_ = 0.0;
+  double stage_filtered_rps_ = 0.0;
   double mean_square_ = 0.0;
   double filled_s_ = 0.0;
   double below_s_ = 0.0;

@@ -97,8 +97,16 @@ ControlOutputs PointingController::step(const ControlInputs& in) {
       joint_prev_reading_ns_ = in.az_servo.t_mono_ns;
       joint_prev_tick_ns_ = in.t_mono_ns;
     }
+    // The magnetometer turn is the controller's own: its start and stop, timed differently by the
+    // gyro and the encoder (whose reading is up to a transaction old), read as a gust on the 50 ms
+    // path (bench: 20 °/s at the start, 8 °/s at the stop). The spike tests are blanked through it and
+    // for kTurnSpikeBlankNs after; the RMS tests still run, with the gyro's scale allowance.
+    const bool turning = mode == Mode::calibrating && modes_.calibration() == CalibrationKind::mag_spin;
+    if (turning) turn_spike_blank_until_ns_ = in.t_mono_ns + kTurnSpikeBlankNs;
+    const double stage_az_rate_rps = (rot_y(el_est) * in.attitude.gyro_elev_rps).z();
     if (joint_prev_valid_)
-      calm_.update(omega_base.z() + in.az_servo.joint_rate_rps - joint_rate_from_angle_rps_, dt_s);
+      calm_.update(omega_base.z() + in.az_servo.joint_rate_rps - joint_rate_from_angle_rps_, dt_s,
+                   stage_az_rate_rps, in.t_mono_ns < turn_spike_blank_until_ns_);
     joint_prev_valid_ = true;
   } else {
     calm_.reset();

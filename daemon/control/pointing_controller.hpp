@@ -113,6 +113,9 @@ class PointingController {
   std::int64_t joint_prev_tick_ns_ = 0;
   double joint_rate_from_angle_rps_ = 0.0;
   bool joint_prev_valid_ = false;
+  // The calm detector's spike tests are blanked until then (the magnetometer turn and 0.5 s after).
+  static constexpr std::int64_t kTurnSpikeBlankNs = 500'000'000;
+  std::int64_t turn_spike_blank_until_ns_ = 0;
   Mode previous_mode_ = Mode::init;
   double el_cmd_rad_ = 0.0;
   double az_hold_rad_ = 0.0;

@@ -94,6 +94,29 @@ TEST(CalmDetector, ModerateMotionBetweenTheThresholdsKeepsTheStateItHas) {
   EXPECT_NEAR(was_stiff.rms_rps() / kDegToRad, 1.5, 0.2);
 }
 
+// CTL-22: while the stage itself turns, up to 3 % of its rate (the gyro's sensitivity tolerance) is
+// allowed for: 1.2 °/s of apparent base rate in a 20 °/s turn is calm (0.6 °/s over the allowance),
+// the same 1.2 °/s with the stage at rest is not (above the 1 °/s enter). Spikes blanked by the
+// caller do not make it stiff; unblanked they do.
+TEST(CalmDetector, TheStagesOwnTurnIsAllowedForAtTheGyrosScaleTolerance) {
+  const double apparent_rps = 1.2 * kDegToRad, turn_rps = 20.0 * kDegToRad;
+  pc::CalmDetector turning, still;
+  for (int i = 0; i < 4000; ++i) {  // 20 s
+    turning.update(apparent_rps, kDt, turn_rps);
+    still.update(apparent_rps, kDt, 0.0);
+  }
+  EXPECT_TRUE(turning.calm());
+  EXPECT_FALSE(still.calm());
+  // A 30 °/s step of 20 ms (the turn stopping, seen by gyro and encoder at different times).
+  pc::CalmDetector blanked = turning, seen = turning;
+  for (int i = 0; i < 4; ++i) {
+    blanked.update(30.0 * kDegToRad, kDt, turn_rps, true);
+    seen.update(30.0 * kDegToRad, kDt, turn_rps, false);
+  }
+  EXPECT_TRUE(blanked.calm());
+  EXPECT_FALSE(seen.calm());
+}
+
 TEST(CalmDetector, GarbageIsIgnoredAndResetStartsStiff) {
   pc::CalmDetector d;
   BaseRate calm_rate(0.2, 0.05, 1.5);

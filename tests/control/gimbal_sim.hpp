@@ -3,6 +3,7 @@
 // attitude is a known function of time; the "estimate" is the truth, so the tests isolate control.
 #include <cmath>
 #include <functional>
+#include <vector>
 
 #include "daemon/control/kinematics.hpp"
 #include "daemon/control/pointing_controller.hpp"
@@ -37,9 +38,10 @@ class GimbalSim {
     const Eigen::Vector3d omega_base = aa.axis() * aa.angle() / h;
     const Eigen::Matrix3d r_joint = rot_z(joints.az_rad) * rot_y(joints.el_rad);
     const Eigen::Vector3d gyro =
-        r_joint.transpose() * omega_base +
-        rot_y(joints.el_rad).transpose() * Eigen::Vector3d::UnitZ() * az_.joint_rate_rps() +
-        Eigen::Vector3d::UnitY() * el_.joint_rate_dps() * 3.14159265358979323846 / 180.0;
+        (1.0 + gyro_scale_error) *
+        (r_joint.transpose() * omega_base +
+         rot_y(joints.el_rad).transpose() * Eigen::Vector3d::UnitZ() * az_.joint_rate_rps() +
+         Eigen::Vector3d::UnitY() * el_.joint_rate_dps() * 3.14159265358979323846 / 180.0);
 
     ControlInputs in;
     in.t_mono_ns = static_cast<std::int64_t>(std::llround(t_s_ * 1e9));
@@ -53,6 +55,12 @@ class GimbalSim {
       last_reading_.t_mono_ns = in.t_mono_ns - (jittered_reading_times ? (ticks_ % 7) * 400'000 : 0);
       last_reading_.joint_rad = az_.present_joint_rad();
       last_reading_.joint_rate_rps = az_.present_joint_rate_rps();
+      if (reading_lag_ticks > 0) {  // the angle the servo had that many ticks ago
+        const std::size_t n = static_cast<std::size_t>(reading_lag_ticks);
+        past_joint_rad_.push_back(last_reading_.joint_rad);
+        if (past_joint_rad_.size() > n + 1) past_joint_rad_.erase(past_joint_rad_.begin());
+        last_reading_.joint_rad = past_joint_rad_.front();
+      }
     }
     in.az_servo = last_reading_;
     ++ticks_;
@@ -77,10 +85,13 @@ class GimbalSim {
   // at ~170 Hz against the 200 Hz loop: one tick in nine has none); 0 = a reading every tick.
   int stale_reading_every = 0;
   bool jittered_reading_times = false;  // the reading's timestamp 0–2.4 ms before the tick
+  double gyro_scale_error = 0.0;        // the gyro reads (1 + this) × the true rate
+  int reading_lag_ticks = 0;            // the encoder's angle is this many ticks old
   double true_error_rad = 0.0;          // boresight vs target at the last tick, truth
 
  private:
   AzServoState last_reading_{};
+  std::vector<double> past_joint_rad_;
   long ticks_ = 0;
   void apply(const ControlOutputs& out) {
     switch (out.az.mode) {

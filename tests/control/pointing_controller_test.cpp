@@ -168,6 +168,41 @@ TEST(PointingController, CalmDecidedThroughTheSpinCarriesIntoTracking) {
   EXPECT_TRUE(out.az.calm_gains);
 }
 
+// CTL-22: the magnetometer turn on a still launch pad, with a gyro 3 % off (its datasheet tolerance)
+// and an encoder reading two ticks old. Gyro minus encoder then reads 0.6 °/s of the 20 °/s turn as
+// base motion, and the turn's start and stop as 20 °/s gusts: the bench's float 9003/9005/9006 were
+// stiff through the turn and calm only 7–9 s after it, into the window. The scale allowance and the
+// spike blanking carry the calm decided in the turn into tracking.
+TEST(PointingController, TheTurnOnAStillPadWithAGyroThreePercentOffStaysCalm) {
+  PointingControllerConfig cfg;
+  GimbalSim sim(cfg, BaseMotion{[](double) { return Eigen::Matrix3d(rot_z(0.3)); }}, 40.0 * kDeg);
+  sim.gyro_scale_error = 0.03;
+  sim.reading_lag_ticks = 2;
+  const TargetInput target = fixed_target(1.0, 40.0 * kDeg);
+  CommandInput held;
+  held.sensor_fault = true;  // the six poses end in an operator hold: the detector starts over
+  CommandInput spin;
+  spin.calibrate = CalibrationKind::mag_spin;
+  CommandInput done;
+  done.calibration_done = true;
+  while (sim.t_s() < 2.0) sim.tick(target, held);
+  while (sim.t_s() < 4.5) sim.tick(target);
+  EXPECT_EQ(sim.tick(target, spin).mode, Mode::calibrating);
+  double peak_joint_rate_rps = 0.0;
+  while (sim.t_s() < 24.0) {
+    sim.tick(target);
+    peak_joint_rate_rps = std::max(peak_joint_rate_rps, std::abs(sim.az().joint_rate_rps()));
+  }
+  EXPECT_GT(peak_joint_rate_rps, 15.0 * kDeg);  // it did turn
+  sim.tick(target, done);
+  int stiff_ticks = 0;
+  while (sim.t_s() < 27.0) {
+    const ControlOutputs out = sim.tick(target);
+    if (!out.az.calm_gains) ++stiff_ticks;
+  }
+  EXPECT_EQ(stiff_ticks, 0) << "stiff after the turn";
+}
+
 // CTL-21: a slew on a calm base keeps the calm gains when the encoder misses ticks. The servo reads
 // slower than the loop (bench: ~170 Hz against 200 Hz), and differenced per tick a missed reading read
 // the slewing joint as stopped: 160 °/s for one tick, 16 °/s on the gust path's 50 ms average, and the

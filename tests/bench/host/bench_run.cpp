@@ -114,8 +114,8 @@ SideReport run_side(const SideOptions& o, const sky::WmmModel& wmm) {
                        tr.target_el_deg, tr.base_heading_deg, tr.base_pitch_deg, tr.base_roll_deg,
                        tr.az_joint_deg, tr.el_joint_deg);
   };
-  // The pre-flight phase's truth (accelerometer poses, the calibration turn), kept outside the report:
-  // what the window opens on is decided there. Written at the window's start as truth_preflight.csv,
+  // The pre-flight phase's truth (accelerometer poses, the calibration turn, the fade-in), kept out of the
+  // report: what the window opens on is decided there. Written at the window's start as truth_preflight.csv,
   // its times relative to the window's start (negative).
   std::vector<std::pair<double, Truth>> preflight_truth;
   double next_preflight_record_s = 0.0;

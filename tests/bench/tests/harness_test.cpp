@@ -89,7 +89,7 @@ TEST(BenchHarness, StandInDaemonEndToEnd) {
     std::ifstream truth(out / "ours" / "truth_preflight.csv");
     std::string line;
     ASSERT_TRUE(std::getline(truth, line)) << "no truth_preflight.csv";
-    double first_t_s = 0.0, last_t_s = -1e9, still_roll_deg = 0.0, moved_deg = 0.0;
+    double first_t_s = 0.0, last_t_s = -1e9, still_tilt_deg = 0.0, moved_tilt_deg = 0.0;
     bool first = true;
     while (std::getline(truth, line)) {
       double v[11];
@@ -102,16 +102,16 @@ TEST(BenchHarness, StandInDaemonEndToEnd) {
       first = false;
       last_t_s = t_s;
       if (t_s < -5.0) {
-        still_roll_deg = std::max({still_roll_deg, std::abs(pitch_deg), std::abs(roll_deg)});
+        still_tilt_deg = std::max({still_tilt_deg, std::abs(pitch_deg), std::abs(roll_deg)});
       } else {
-        moved_deg = std::max({moved_deg, std::abs(pitch_deg), std::abs(roll_deg)});
+        moved_tilt_deg = std::max({moved_tilt_deg, std::abs(pitch_deg), std::abs(roll_deg)});
       }
     }
     EXPECT_LT(first_t_s, -5.0) << "the pre-flight phase is shorter than the fade-in";
     EXPECT_GT(last_t_s, -0.02);
     EXPECT_LT(last_t_s, 0.0);
-    EXPECT_EQ(still_roll_deg, 0.0) << "the base moved before the fade-in (during the calibration)";
-    EXPECT_GT(moved_deg, 0.01) << "the scenario's motion did not fade in before the window";
+    EXPECT_EQ(still_tilt_deg, 0.0) << "the base moved before the fade-in (during the calibration)";
+    EXPECT_GT(moved_tilt_deg, 0.01) << "the scenario's motion did not fade in before the window";
   }
   // The paper side's overlay reached the process.
   EXPECT_TRUE(fs::exists(out / "paper" / "status.json"));

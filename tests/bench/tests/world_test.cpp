@@ -122,11 +122,14 @@ TEST(World, GroundPoseTurnsThePayloadConsistently) {
     const Eigen::AngleAxisd delta(r0.transpose() * w.truth().r_elev_to_ned);
     sum_err += (delta.axis() * delta.angle() / w.dt_s() - mean).squaredNorm();
     sum_rate += mean.squaredNorm();
-    if (mean.norm() > 0) integrated = integrated * Eigen::AngleAxisd(mean.norm() * w.dt_s(), mean.normalized()).toRotationMatrix();
+    if (mean.norm() > 0)
+      integrated =
+          integrated * Eigen::AngleAxisd(mean.norm() * w.dt_s(), mean.normalized()).toRotationMatrix();
   }
   EXPECT_TRUE(w.pose_settled());
   EXPECT_LT(std::sqrt(sum_err / sum_rate), 0.01);
-  EXPECT_LT(Eigen::AngleAxisd(integrated.transpose() * w.truth().r_elev_to_ned).angle(), 1e-3);  // gyro integrates to the pose
+  EXPECT_LT(Eigen::AngleAxisd(integrated.transpose() * w.truth().r_elev_to_ned).angle(),
+            1e-3);  // gyro integrates to the pose
   // Gravity (specific force up, +9.81 along the axis pointing up) is now along chip +y.
   EXPECT_NEAR(w.inputs().specific_force_elev_mps2.y(), 9.80665, 1e-6);
   w.pose_base(Eigen::Matrix3d::Identity(), 2.0);
@@ -186,6 +189,36 @@ TEST(World, AccelerometerFollowsTheString) {
   EXPECT_GT(swing, 0.5);
   EXPECT_LT(residual, 0.2 * swing);
   EXPECT_GT(std::sqrt(sum_truth / n), 0.8 * swing);  // accel-only roll is wrong by about the sway
+}
+
+// The receiver rides on the payload: its velocity is the drift plus what the accelerometer senses,
+// integrated (an INS on the world's own sensor inputs must agree with it), with the EM-406A's 0.1 m/s.
+TEST(World, GpsVelocityIsTheDriftPlusTheSensedAccelerationIntegrated) {
+  const Scenario s = scenario("turbulent", 9);
+  World w(s, 9, wmm());
+  Eigen::Vector2d v_ins = Eigen::Vector2d::Zero();
+  double sum_err2 = 0.0, sum_swing2 = 0.0;
+  int n = 0;
+  std::int64_t last_second = -1;
+  for (int k = 0; k < 120000; ++k) {
+    const Eigen::Vector3d f_ned = w.truth().r_elev_to_ned * w.inputs().specific_force_elev_mps2;
+    v_ins += w.dt_s() * (f_ned + Eigen::Vector3d(0.0, 0.0, 9.80665)).head<2>();
+    w.step();
+    const fakes::gps::FakeGpsState& g = w.inputs().gps;
+    const std::int64_t second = g.utc_unix_ns / 1'000'000'000LL;
+    if (second == last_second) continue;
+    last_second = second;
+    const Eigen::Vector2d v_gps(g.speed_mps * std::cos(g.track_deg * kDeg),
+                                g.speed_mps * std::sin(g.track_deg * kDeg));
+    const Eigen::Vector2d drift(s.track.drift_north_mps, s.track.drift_east_mps);
+    sum_err2 += (v_gps - drift - v_ins).squaredNorm();
+    sum_swing2 += v_ins.squaredNorm();
+    ++n;
+  }
+  const double err_per_axis = std::sqrt(sum_err2 / (2.0 * n));
+  EXPECT_NEAR(err_per_axis, 0.1, 0.015);              // the receiver's own error only
+  EXPECT_GT(std::sqrt(sum_swing2 / (2.0 * n)), 0.3);  // the payload does move over the drift
+  EXPECT_NEAR((w.swing_velocity_ne_mps() - v_ins).norm(), 0.0, 0.01);
 }
 
 TEST(World, TrackAscendsAndReceiverLosesFixAbove18km) {

@@ -21,6 +21,10 @@ constexpr double kSwingF0Hz = 0.2;
 // The field changes slowly along the track; the target moves ≤ 0.004 °/s (sidereal): refresh both at
 // 1 Hz and propagate the target linearly with its rates in between (second-order error < 1e-6°).
 constexpr double kSlowUpdatePeriodS = 1.0;
+// GPS velocity accuracy 0.1 m/s (Globalsat EM-406A/EM-408 product manuals, SiRF StarIII: "Velocity
+// 0.1 m/s"), taken as 1σ per horizontal axis, a fresh error each 1 Hz solution (Doppler velocity
+// errors are nearly white from one solution to the next; ⚠ the manuals give no correlation).
+constexpr double kGpsVelocitySigmaMps = 0.1;
 
 Eigen::Matrix3d rot_x(double a) { return Eigen::AngleAxisd(a, Eigen::Vector3d::UnitX()).toRotationMatrix(); }
 Eigen::Matrix3d rot_y(double a) { return Eigen::AngleAxisd(a, Eigen::Vector3d::UnitY()).toRotationMatrix(); }
@@ -67,7 +71,8 @@ World::World(const Scenario& scenario, std::uint64_t seed, const sky::WmmModel& 
       wmm_(wmm),
       dt_s_(dt_s),
       disturbance_(scenario.disturbance, dt_s, disturbance::mix_seed(seed, 10)),
-      hit_rng_(disturbance::mix_seed(seed, 11)) {
+      hit_rng_(disturbance::mix_seed(seed, 11)),
+      gps_rng_(disturbance::mix_seed(seed, 12)) {
   mx28_.reset(0.0);
   pwm_.reset(0.0);
   if (scenario_.ground_hits.enabled) {
@@ -86,18 +91,30 @@ void World::update_position() {
   double h = tr.start_height_m + tr.ascent_mps * t;
   if (tr.ascent_mps > 0.0 && h > tr.ceiling_m) h = tr.ceiling_m;
   truth_.height_m = h;
-  truth_.lat_deg = tr.launch_lat_deg + tr.drift_north_mps * t / kEarthRadiusM * kRadToDeg;
-  truth_.lon_deg = tr.launch_lon_deg + tr.drift_east_mps * t /
-                                           (kEarthRadiusM * std::cos(tr.launch_lat_deg * kDegToRad)) *
-                                           kRadToDeg;
+  // The drift plus the payload's own motion: the swing's pivot is pushed (CONTROL.md §4's forcing, see
+  // update_kinematics()), so the payload's velocity is the integral of what its accelerometer senses,
+  // and the receiver (on the payload) measures that, not the drift alone.
+  const double north_m = tr.drift_north_mps * t + swing_offset_ne_m_.x();
+  const double east_m = tr.drift_east_mps * t + swing_offset_ne_m_.y();
+  truth_.lat_deg = tr.launch_lat_deg + north_m / kEarthRadiusM * kRadToDeg;
+  truth_.lon_deg =
+      tr.launch_lon_deg + east_m / (kEarthRadiusM * std::cos(tr.launch_lat_deg * kDegToRad)) * kRadToDeg;
 
+  const std::int64_t second = truth_.utc_ns / 1'000'000'000LL;
+  if (second != gps_noise_second_) {
+    gps_noise_second_ = second;
+    std::normal_distribution<double> n(0.0, kGpsVelocitySigmaMps);
+    gps_velocity_error_ne_mps_ = {n(gps_rng_), n(gps_rng_)};
+  }
+  const Eigen::Vector2d v_ne = Eigen::Vector2d(tr.drift_north_mps, tr.drift_east_mps) +
+                               swing_velocity_ne_mps_ + gps_velocity_error_ne_mps_;
   fakes::gps::FakeGpsState& g = inputs_.gps;
   g.utc_unix_ns = truth_.utc_ns;
   g.lat_deg = truth_.lat_deg;
   g.lon_deg = truth_.lon_deg;
   g.height_hae_m = truth_.height_m;
-  g.speed_mps = std::hypot(tr.drift_north_mps, tr.drift_east_mps);
-  g.track_deg = wrap360(std::atan2(tr.drift_east_mps, tr.drift_north_mps) * kRadToDeg);
+  g.speed_mps = v_ne.norm();
+  g.track_deg = wrap360(std::atan2(v_ne.y(), v_ne.x()) * kRadToDeg);
 }
 
 void World::update_field() {
@@ -238,6 +255,7 @@ void World::update_kinematics() {
                              -ct * cf * tsd * tsd + 2.0 * st * sf * tsd * fsd - ct * cf * fsd * fsd -
                                  st * cf * tsdd - ct * sf * fsdd);
   const Eigen::Vector3d a_ned = rot_z(psi) * (swing_length_m() * u_dd);
+  payload_accel_ned_mps2_ = a_ned;
   const Eigen::Vector3d f_ned = a_ned - Eigen::Vector3d(0.0, 0.0, kGravityMps2);
 
   inputs_.specific_force_elev_mps2 = r_el.transpose() * f_ned;
@@ -277,6 +295,9 @@ void World::step() {
   // MX-28's backlash engagement moves the joint without a rate).
   az_mean_rate_rps_ = (mx28_.joint_rad() - az_before_rad) / dt_s_;
   el_mean_rate_dps_ = (pwm_.joint_deg() - el_before_deg) / dt_s_;
+  // The payload's velocity over the drift track (semi-implicit Euler on the last step's acceleration).
+  swing_velocity_ne_mps_ += dt_s_ * payload_accel_ned_mps2_.head<2>();
+  swing_offset_ne_m_ += dt_s_ * swing_velocity_ne_mps_;
   truth_.t_s += dt_s_;
   truth_.utc_ns = scenario_.start_utc_ns + static_cast<std::int64_t>(std::llround(truth_.t_s * 1e9));
   while (scenario_.ground_hits.enabled && next_hit_s_ <= truth_.t_s) {

@@ -105,6 +105,9 @@ class World {
 
   // Pendulum length of the 0.2 Hz swing mode, L = g/(2π f0)² (CONTROL.md §4: 5–8 m flight train).
   static double swing_length_m();
+  // The payload's own velocity over the drift (north, east): the integral of the acceleration its
+  // accelerometer senses, so the GPS sees the same motion (world.cpp, update_position()).
+  const Eigen::Vector2d& swing_velocity_ne_mps() const { return swing_velocity_ne_mps_; }
 
  private:
   struct Pulse {
@@ -142,6 +145,14 @@ class World {
   double next_hit_s_ = 1e300;
   std::vector<Pulse> hits_;
   int ground_hits_started_ = 0;
+  // The payload's sensed acceleration (NED) and its integrals over the drift track, and the GPS
+  // receiver's velocity error for the current second.
+  Eigen::Vector3d payload_accel_ned_mps2_ = Eigen::Vector3d::Zero();
+  Eigen::Vector2d swing_velocity_ne_mps_ = Eigen::Vector2d::Zero();
+  Eigen::Vector2d swing_offset_ne_m_ = Eigen::Vector2d::Zero();
+  std::mt19937_64 gps_rng_;
+  std::int64_t gps_noise_second_ = -1;
+  Eigen::Vector2d gps_velocity_error_ne_mps_ = Eigen::Vector2d::Zero();
   Eigen::Vector3d field_ned_ut_ = Eigen::Vector3d::Zero();
   double last_field_s_ = -1e9;
   double last_target_s_ = -1e9;

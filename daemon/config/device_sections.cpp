@@ -165,6 +165,7 @@ void read_gps(Section s, DevicesConfig& d) {
       std::chrono::milliseconds(static_cast<int>(s.number("silence_timeout_s", 5.0, 0.5, 600.0) * 1000));
   g.serial.silence_timeout = silence;
   g.gpsd.silence_timeout = silence;
+  g.fix_latency_s = s.number("fix_latency_s", g.fix_latency_s, 0.0, 2.0);
   s.finish();
 }
 

@@ -36,18 +36,19 @@ enum class GpsSourceKind : std::uint8_t { serial_nmea = 0, gpsd = 1 };
 // StarIII), mode says so and position fields hold the last fix, with last_fix_mono_ns telling
 // how old it is; utc_valid says whether the UTC fields came from this report.
 struct GpsFix {
-  std::int64_t t_mono_ns = 0;         // when the report's first byte arrived
+  std::int64_t t_mono_ns = 0;  // when the report's first byte arrived
   GpsFixMode mode = GpsFixMode::none;
   GpsSourceKind source = GpsSourceKind::serial_nmea;
   bool utc_valid = false;
-  std::int64_t utc_unix_ns = 0;       // UTC of the fix (RMC date + time), POSIX seconds ×1e9
+  std::int64_t utc_unix_ns = 0;  // UTC of the fix (RMC date + time), POSIX seconds ×1e9
   bool position_valid = false;
   double lat_deg = 0.0;
   double lon_deg = 0.0;
-  double height_hae_m = 0.0;          // above the WGS-84 ellipsoid
+  double height_hae_m = 0.0;  // above the WGS-84 ellipsoid
   double height_msl_m = 0.0;
   double speed_mps = 0.0;
   double track_deg = 0.0;
+  bool velocity_valid = false;  // speed and track are this report's (RMC 'A', or gpsd's TPV)
   double hdop = 0.0;
   std::uint8_t satellites_used = 0;
   std::int64_t last_fix_mono_ns = 0;  // monotonic time of the last report with a valid position
@@ -55,10 +56,10 @@ struct GpsFix {
 
 // Azimuth servo (Dynamixel MX-28) state read back over the bus.
 struct AzServoState {
-  std::int64_t t_mono_ns = 0;      // midpoint of the read transaction
-  double joint_rad = 0.0;          // gimbal azimuth joint angle, continuous (multi-turn, unwrapped)
-  double joint_rate_rps = 0.0;     // gimbal azimuth joint rate
-  double load_frac = 0.0;          // -1..1 of max torque
+  std::int64_t t_mono_ns = 0;   // midpoint of the read transaction
+  double joint_rad = 0.0;       // gimbal azimuth joint angle, continuous (multi-turn, unwrapped)
+  double joint_rate_rps = 0.0;  // gimbal azimuth joint rate
+  double load_frac = 0.0;       // -1..1 of max torque
   double voltage_v = 0.0;
   double temp_c = 0.0;
   std::uint8_t error_bits = 0;     // status packet error byte, as received

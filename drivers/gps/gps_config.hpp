@@ -37,6 +37,11 @@ struct GpsdClientConfig {
 
 struct GpsConfig {
   GpsSourceKind kind = GpsSourceKind::serial_nmea;
+  // From the solution's time to its report's first byte here: the receiver's output delay plus the
+  // serial line's (a SiRF StarIII at 4800 Bd sends its ~420-byte cycle in 0.9 s, RMC last). ⚠ Not in
+  // any datasheet: measure it on the payload's receiver (PPS against the RMC's arrival). The bench's
+  // fake sends on the second with no line delay: 0.
+  double fix_latency_s = 0.0;
   SerialGpsConfig serial;
   GpsdClientConfig gpsd;
 };

@@ -88,8 +88,13 @@ std::optional<GpsFix> GpsdReportDecoder::decode(std::string_view line, std::int6
     const auto msl = number(j, "altMSL");
     if (hae) fix_.height_hae_m = *hae;
     if (msl) fix_.height_msl_m = *msl;
-    if (const auto speed = number(j, "speed")) fix_.speed_mps = *speed;
-    if (const auto track = number(j, "track")) fix_.track_deg = *track;
+    const auto speed = number(j, "speed");
+    const auto track = number(j, "track");
+    if (speed) fix_.speed_mps = *speed;
+    if (track) fix_.track_deg = *track;
+    fix_.velocity_valid = speed.has_value() && track.has_value();
+  } else {
+    fix_.velocity_valid = false;
   }
   return fix_;
 }

@@ -124,6 +124,8 @@ std::optional<GpsFix> NmeaParser::report(std::int64_t t_ns, GpsFixMode mode, boo
   if (fix_.position_valid) fix_.last_fix_mono_ns = t_ns;
   fix_.utc_valid = utc_valid;
   if (utc_valid) fix_.utc_unix_ns = utc_ns_;
+  fix_.velocity_valid = fresh_velocity_ && fix_.position_valid;
+  fresh_velocity_ = false;  // one report per solution carries it (an estimator aids once per fix)
   return fix_;
 }
 
@@ -223,6 +225,7 @@ std::optional<GpsFix> NmeaParser::decode_rmc(const Fields& f, std::int64_t t_ns)
     fix_.lon_deg = pos->lon_deg;
     if (speed_kn) fix_.speed_mps = *speed_kn * kMpsPerKnot;
     if (track) fix_.track_deg = *track;
+    fresh_velocity_ = speed_kn.has_value() && track.has_value();
     if (gga_epoch_ == epoch_ && gga_mode_ >= GpsFixMode::fix_2d) {
       mode = gga_mode_;
     } else if (gsa_epoch_ >= epoch_ - 1 && gsa_mode_ >= 2) {

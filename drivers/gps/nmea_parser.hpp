@@ -87,6 +87,7 @@ class NmeaParser {
   std::int64_t gsa_epoch_ = -10;
   GpsFixMode gga_mode_ = GpsFixMode::none;  // mode GGA gave in gga_epoch_
   std::int64_t gga_epoch_ = -10;
+  bool fresh_velocity_ = false;  // an RMC 'A' with speed and track since the last report
 
   int gsv_expected_ = 0;  // GSV group bookkeeping
   int gsv_next_ = 1;

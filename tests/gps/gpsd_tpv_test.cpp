@@ -37,6 +37,7 @@ TEST(GpsdTpv, ThreeDFixFields) {
   EXPECT_DOUBLE_EQ(f->height_msl_m, 75.2);
   EXPECT_DOUBLE_EQ(f->speed_mps, 0.062);
   EXPECT_DOUBLE_EQ(f->track_deg, 87.21);
+  EXPECT_TRUE(f->velocity_valid);
   EXPECT_EQ(f->last_fix_mono_ns, 7);
 }
 

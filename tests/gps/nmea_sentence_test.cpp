@@ -89,6 +89,21 @@ TEST(NmeaRmc, DateAndTimeGiveUtcSpeedTrack) {
   EXPECT_EQ(f[0].mode, GpsFixMode::fix_2d);
   EXPECT_NEAR(f[0].speed_mps, 0.12 * 1852.0 / 3600.0, 1e-12);
   EXPECT_DOUBLE_EQ(f[0].track_deg, 87.21);
+  EXPECT_TRUE(f[0].velocity_valid);
+}
+
+// An estimator takes the receiver's velocity once per solution: only the report of the RMC that
+// carried it says so, not the GGA after it (which keeps the speed as state).
+TEST(NmeaRmc, OnlyTheRmcsOwnReportCarriesItsVelocity) {
+  NmeaParser p;
+  const auto f = feed_all(p, sentence(kRmc) + sentence(kGga));
+  ASSERT_EQ(f.size(), 2u);
+  EXPECT_TRUE(f[0].velocity_valid);
+  EXPECT_FALSE(f[1].velocity_valid);
+  EXPECT_GT(f[1].speed_mps, 0.0);
+  const auto g = feed_all(p, sentence("GPRMC,235951.952,V,0000.0000,N,00000.0000,E,,0.00,050180,,,N"));
+  ASSERT_EQ(g.size(), 1u);
+  EXPECT_FALSE(g[0].velocity_valid);
 }
 
 TEST(NmeaRmc, StatusVGivesNoTimeAndNoFix) {

@@ -42,7 +42,8 @@ Daemon::Daemon(config::DaemonConfig config)
       calibration_queues_(std::make_unique<CalibrationQueues>()),
       calibration_(io_, config_.daemon.state_dir, *calibration_queues_, sky_.published()),
       accel_calibration_(config_.daemon.state_dir, calibration_queues_->accel_results, sky_.published()),
-      rt_loop_(RtLoopSettings{config_.daemon.loop_rate_hz, config_.daemon.rt_priority, config_.daemon.rt_cpu}),
+      rt_loop_(
+          RtLoopSettings{config_.daemon.loop_rate_hz, config_.daemon.rt_priority, config_.daemon.rt_cpu}),
       status_server_(io_, status::StatusServerSettings{config_.daemon.socket_path, config_.daemon.socket_mode,
                                                        config_.daemon.max_clients, 4096,
                                                        config_.daemon.client_idle_timeout_s}) {
@@ -52,7 +53,8 @@ Daemon::Daemon(config::DaemonConfig config)
     config_.estimate.ours.accel_correction = stored->correction;
     config_.estimate.paper.accel_correction = stored->correction;
   }
-  pipeline_ = std::make_unique<Pipeline>(*queues_, config_, &sky_.published(), &logger_, calibration_queues_.get());
+  pipeline_ =
+      std::make_unique<Pipeline>(*queues_, config_, &sky_.published(), &logger_, calibration_queues_.get());
 }
 
 Daemon::~Daemon() { rt_loop_.stop(); }
@@ -84,6 +86,9 @@ nlohmann::json Daemon::status_json() {
                               {"sigma_tilt_deg", number_or_null(s.sigma_tilt_deg)},
                               {"declination_deg", number_or_null(s.declination_deg)},
                               {"inclination_deg", number_or_null(s.inclination_deg)},
+                              {"velocity_aided", s.velocity_aided},
+                              {"velocity_north_mps", number_or_null(s.velocity_north_mps)},
+                              {"velocity_east_mps", number_or_null(s.velocity_east_mps)},
                               {"accel_rejected", s.accel_rejected},
                               {"mag_rejected", s.mag_rejected}}
                        : json();
@@ -124,10 +129,14 @@ nlohmann::json Daemon::status_json() {
                       {"az_state_dropped", queues_->az_state.dropped()},
                       {"az_commands_dropped", queues_->az_commands.dropped()},
                       {"el_commands_dropped", queues_->el_commands.dropped()}};
-  faults["status_socket"] = {{"requests", c.requests},           {"oversized", c.oversized},
-                             {"bad_json", c.bad_json},           {"unknown_command", c.unknown_command},
-                             {"rejected_too_many", c.rejected_too_many}, {"dropped_idle", c.dropped_idle},
-                             {"dropped_flood", c.dropped_flood}, {"dropped_slow_reader", c.dropped_slow_reader},
+  faults["status_socket"] = {{"requests", c.requests},
+                             {"oversized", c.oversized},
+                             {"bad_json", c.bad_json},
+                             {"unknown_command", c.unknown_command},
+                             {"rejected_too_many", c.rejected_too_many},
+                             {"dropped_idle", c.dropped_idle},
+                             {"dropped_flood", c.dropped_flood},
+                             {"dropped_slow_reader", c.dropped_slow_reader},
                              {"clients", c.clients}};
   j["faults"] = faults;
   j["devices"] = devices_.status();
@@ -135,16 +144,26 @@ nlohmann::json Daemon::status_json() {
   j["accel_calibration_service"] = accel_calibration_.status();
   {
     const auto ts = logger_.stats();
-    j["telemetry"] = {{"dir", config_.telemetry.dir},          {"current_file", ts.current_file},
-                      {"records_written", ts.records_written}, {"records_dropped", ts.records_dropped},
-                      {"records_discarded", ts.records_discarded}, {"bytes_written", ts.bytes_written},
-                      {"files_created", ts.files_created},     {"files_deleted", ts.files_deleted},
-                      {"syncs", ts.syncs},                     {"io_errors", ts.io_errors},
-                      {"degraded", ts.degraded},               {"last_error", ts.last_error.empty() ? json() : json(ts.last_error)},
-                      {"free_bytes", ts.free_bytes},           {"logger_cpu_s", static_cast<double>(ts.logger_cpu_ns) / 1e9}};
+    j["telemetry"] = {{"dir", config_.telemetry.dir},
+                      {"current_file", ts.current_file},
+                      {"records_written", ts.records_written},
+                      {"records_dropped", ts.records_dropped},
+                      {"records_discarded", ts.records_discarded},
+                      {"bytes_written", ts.bytes_written},
+                      {"files_created", ts.files_created},
+                      {"files_deleted", ts.files_deleted},
+                      {"syncs", ts.syncs},
+                      {"io_errors", ts.io_errors},
+                      {"degraded", ts.degraded},
+                      {"last_error", ts.last_error.empty() ? json() : json(ts.last_error)},
+                      {"free_bytes", ts.free_bytes},
+                      {"logger_cpu_s", static_cast<double>(ts.logger_cpu_ns) / 1e9}};
   }
-  j["samples"] = have ? json{{"imu", s.imu_samples}, {"mag", s.mag_samples}, {"gps", s.gps_fixes},
-                             {"servo", s.servo_states}, {"operator_commands", s.operator_commands}}
+  j["samples"] = have ? json{{"imu", s.imu_samples},
+                             {"mag", s.mag_samples},
+                             {"gps", s.gps_fixes},
+                             {"servo", s.servo_states},
+                             {"operator_commands", s.operator_commands}}
                       : json();
   return j;
 }
@@ -161,7 +180,8 @@ void Daemon::register_commands() {
     sky_.set_stow(true);
     return push({OperatorCommandKind::stow});
   });
-  status_server_.add_command("hold", [push](const nlohmann::json&) { return push({OperatorCommandKind::hold}); });
+  status_server_.add_command("hold",
+                             [push](const nlohmann::json&) { return push({OperatorCommandKind::hold}); });
   status_server_.add_command("resume", [this, push](const nlohmann::json&) {
     sky_.clear_override();  // back to the observing plan
     return push({OperatorCommandKind::resume});
@@ -178,7 +198,8 @@ void Daemon::register_commands() {
       if (s == "capture") return accel_calibration_.capture();
       if (s == "fit") return accel_calibration_.fit();
       if (s == "reset") return accel_calibration_.reset();
-      throw std::invalid_argument("calibrate accelerometer: \"step\" must be \"capture\", \"fit\" or \"reset\"");
+      throw std::invalid_argument(
+          "calibrate accelerometer: \"step\" must be \"capture\", \"fit\" or \"reset\"");
     }
     if (what != "magnetometer") {
       throw std::invalid_argument("calibrate: \"sensor\" must be \"magnetometer\" or \"accelerometer\"");
@@ -257,7 +278,8 @@ void Daemon::arm_status_line() {
     if (pipeline_->snapshot(s)) line += fmt::format("state {}", s.state);
     if (rt_loop_.timing(t)) {
       line += fmt::format(", loop {:.0f} Hz p99 {:.0f} us, overruns {}{}", t.rate_hz,
-                          static_cast<double>(t.period.p99_ns) / 1e3, t.overruns, t.realtime ? "" : " (NOT real-time)");
+                          static_cast<double>(t.period.p99_ns) / 1e3, t.overruns,
+                          t.realtime ? "" : " (NOT real-time)");
     }
     notifier_.send(line);
     arm_status_line();
@@ -292,13 +314,16 @@ int Daemon::run() {
     return 1;
   }
   if (!rt_loop_.realtime()) {
-    spdlog::warn("*** RUNNING WITHOUT REAL-TIME SCHEDULING: {} — loop timing will suffer ***", rt_loop_.rt_refusal());
+    spdlog::warn("*** RUNNING WITHOUT REAL-TIME SCHEDULING: {} — loop timing will suffer ***",
+                 rt_loop_.rt_refusal());
   } else {
-    spdlog::info("RT loop at {} Hz, SCHED_FIFO priority {}", config_.daemon.loop_rate_hz, config_.daemon.rt_priority);
+    spdlog::info("RT loop at {} Hz, SCHED_FIFO priority {}", config_.daemon.loop_rate_hz,
+                 config_.daemon.rt_priority);
   }
-  notifier_.send(fmt::format("READY=1\nSTATUS=running, RT loop at {} Hz{}{}", config_.daemon.loop_rate_hz,
-                             rt_loop_.realtime() ? "" : " (NOT real-time)",
-                             device_problems.empty() ? "" : fmt::format(", {} device(s) missing", device_problems.size())));
+  notifier_.send(fmt::format(
+      "READY=1\nSTATUS=running, RT loop at {} Hz{}{}", config_.daemon.loop_rate_hz,
+      rt_loop_.realtime() ? "" : " (NOT real-time)",
+      device_problems.empty() ? "" : fmt::format(", {} device(s) missing", device_problems.size())));
   last_heartbeat_ = rt_loop_.heartbeat();
   arm_watchdog();
   arm_status_line();

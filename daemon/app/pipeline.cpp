@@ -56,6 +56,7 @@ Pipeline::Pipeline(PipelineQueues& queues, const config::DaemonConfig& config,
   }
   controller_.reset(config.control.stow_el_rad);
   el_joint_est_rad_ = config.control.stow_el_rad;
+  gps_fix_latency_ns_ = static_cast<std::int64_t>(std::llround(config.devices.gps.fix_latency_s * 1e9));
 }
 
 Pipeline::~Pipeline() = default;
@@ -120,6 +121,12 @@ void Pipeline::drain_samples(std::int64_t utc_offset_ns) noexcept {
   GpsFix fix;
   while (q_.gps.pop(fix)) {
     ++snap_.gps_fixes;
+    if (!paper_ && fix.velocity_valid) {
+      // The receiver's velocity, as north/east components at its solution's time (EST-28).
+      const double track_rad = fix.track_deg / kRadToDeg;
+      estimator_->aid_gps_velocity(fix.t_mono_ns - gps_fix_latency_ns_, fix.speed_mps * std::cos(track_rad),
+                                   fix.speed_mps * std::sin(track_rad));
+    }
     if (logger_) logger_->log(telemetry::make_gps_record(fix, stamp(fix.t_mono_ns)));
   }
   AzServoState az;
@@ -205,6 +212,7 @@ std::int64_t Pipeline::tick(const TickInfo& info) noexcept {
   in.t_mono_ns = info.t_wake_ns;
   in.attitude.valid = est.initialised && have_imu_;
   in.attitude.q_elev_to_ned = est.q_elev_to_ned;
+  in.attitude.t_mono_ns = est.t_mono_ns;
   if (have_imu_) {
     const Eigen::Vector3d gyro(last_imu_.gyro_rps[0], last_imu_.gyro_rps[1], last_imu_.gyro_rps[2]);
     in.attitude.gyro_elev_rps = q_imu_chip_to_elev_ * gyro - est.gyro_bias_rps;
@@ -278,6 +286,9 @@ std::int64_t Pipeline::tick(const TickInfo& info) noexcept {
   snap_.declination_deg = std::isfinite(est.declination_rad) ? est.declination_rad * kRadToDeg : kNotProduced;
   snap_.inclination_deg = std::isfinite(est.inclination_rad) ? est.inclination_rad * kRadToDeg : kNotProduced;
   snap_.gyro_bias_dps = est.gyro_bias_rps.norm() * kRadToDeg;
+  snap_.velocity_aided = est.velocity_aided;
+  snap_.velocity_north_mps = est.velocity_aided ? est.velocity_ne_mps.x() : kNotProduced;
+  snap_.velocity_east_mps = est.velocity_aided ? est.velocity_ne_mps.y() : kNotProduced;
   copy_text(snap_.target_name, sizeof(snap_.target_name), have_sky_ ? sky_.target_name : "");
   snap_.target_az_deg = target_ok ? place.az_deg : kNotProduced;
   snap_.target_el_deg = target_ok ? place.el_deg : kNotProduced;

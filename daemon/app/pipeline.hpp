@@ -94,6 +94,7 @@ class Pipeline : public RtStage {
   bool have_imu_ = false;
   std::int64_t newest_sample_ns_ = 0;
   double el_joint_est_rad_ = 0.0;
+  std::int64_t gps_fix_latency_ns_ = 0;  // DevicesConfig::gps.fix_latency_s
   control::CommandInput pending_command_{};
   bool hold_requested_ = false;
   std::uint64_t last_overruns_ = 0;

@@ -30,6 +30,10 @@ struct PipelineSnapshot {
   // for ours, the configured constant declination and no inclination for the paper's.
   double declination_deg = kNotProduced;
   double inclination_deg = kNotProduced;
+  // GPS velocity aiding (EST-28): in use, and the estimator's horizontal velocity.
+  bool velocity_aided = false;
+  double velocity_north_mps = kNotProduced;
+  double velocity_east_mps = kNotProduced;
   double gyro_bias_dps = kNotProduced;
   bool heading_valid = false;
   // Samples the estimator refused since start: accelerometer off 1 g (sway, shock), magnetometer

@@ -63,6 +63,8 @@ void read_module_sections(Section& root, DaemonConfig& c) {
     }
     // The magnetometer's field direction as a second tilt reference (mekf.hpp, EST-25; on by default).
     e.ours.mag_tilt_reference = s.boolean("magnetic_tilt_reference", e.ours.mag_tilt_reference);
+    // The GPS receiver's velocity as the accelerometer's reference (mekf.hpp, EST-28; on by default).
+    e.ours.gps_velocity_aiding = s.boolean("gps_velocity_aiding", e.ours.gps_velocity_aiding);
     s.finish();
   }
   {

@@ -34,6 +34,10 @@ struct AttitudeEstimate {
   // the field's direction against; NaN when it uses none.
   double declination_rad = 0.0;
   double inclination_rad = 0.0;
+  // GPS velocity aiding (the MEKF's EST-28): whether the receiver's velocity is in use, and the
+  // estimator's horizontal velocity (north, east).
+  bool velocity_aided = false;
+  Eigen::Vector2d velocity_ne_mps = Eigen::Vector2d::Zero();
 };
 
 enum class ImuUpdate : std::uint8_t { ok, initialised, accel_rejected, bad_dt };
@@ -73,6 +77,9 @@ class AttitudeEstimator {
   virtual void set_accel_correction(const AccelCorrection& correction) = 0;
   // The gimbal joints now, for an estimator that models the payload (base) frame; the paper's ignores them.
   virtual void set_gimbal_joints(double /*az_joint_rad*/, double /*el_joint_rad*/) {}
+  // The GPS receiver's horizontal velocity (north, east), valid at t_fix_mono_ns, for an estimator that
+  // reads its accelerometer as a specific force; the paper's ignores it.
+  virtual void aid_gps_velocity(std::int64_t /*t_fix_mono_ns*/, double /*north_mps*/, double /*east_mps*/) {}
   virtual AttitudeEstimate estimate() const = 0;
 };
 

@@ -91,21 +91,26 @@ void Mekf::initialise_from_accel(const Eigen::Vector3d& up_body) {
   const double drift_sigma = config_.gyro_bias_drift_sigma_rps2;
   p_.block<3, 3>(6, 6) = Eigen::Matrix3d::Identity() * drift_sigma * drift_sigma;
   reset_field_offset();
+  park_velocity();
 }
 
 void Mekf::apply_correction(const VecX& dx) {
   q_ = (q_ * quat_exp(dx.head<3>())).normalized();
   bias_rps_ += dx.segment<3>(3);
   drift_rps2_ += dx.segment<3>(6);
-  field_offset_ += dx.tail<3>();
+  field_offset_ += dx.segment<3>(9);
+  velocity_ne_mps_ += dx.tail<2>();
 }
 
-void Mekf::propagate_covariance(const Eigen::Matrix3d& a, double dt_s) {
-  // Φ = [A −dt·I −½dt²·I; 0 I dt·I; 0 0 I]. Rows first (M = Φ·P), then columns (P' = M·Φᵀ): 3×9
-  // block operations instead of two 9×9 products (the filter's cost, estimate_bench).
+void Mekf::propagate_covariance(const Eigen::Matrix3d& a, const Eigen::Matrix<double, 2, 3>& g, double dt_s) {
+  // Φ = [A −dt·I −½dt²·I 0 0; 0 I dt·I 0 0; 0 0 I 0 0; 0 0 0 I 0; G 0 0 0 I]. Rows first (M = Φ·P), then
+  // columns (P' = M·Φᵀ): block operations instead of two full products (the filter's cost,
+  // estimate_bench). The velocity rows take the attitude rows from before their own update (Euler).
   const double c = 0.5 * dt_s * dt_s;
+  if (velocity_tracking_) p_.middleRows<2>(12) += g * p_.middleRows<3>(0);
   p_.middleRows<3>(0) = a * p_.middleRows<3>(0) - dt_s * p_.middleRows<3>(3) - c * p_.middleRows<3>(6);
   p_.middleRows<3>(3) += dt_s * p_.middleRows<3>(6);
+  if (velocity_tracking_) p_.middleCols<2>(12) += p_.middleCols<3>(0) * g.transpose();
   p_.middleCols<3>(0) =
       p_.middleCols<3>(0) * a.transpose() - dt_s * p_.middleCols<3>(3) - c * p_.middleCols<3>(6);
   p_.middleCols<3>(3) += dt_s * p_.middleCols<3>(6);
@@ -113,7 +118,7 @@ void Mekf::propagate_covariance(const Eigen::Matrix3d& a, double dt_s) {
 
 template <int M>
 void Mekf::hold_bias_rows(Eigen::Matrix<double, kStates, M>& k) const {
-  if (last_t_ns_ < bias_hold_until_ns_) k.template bottomRows<kStates - 3>().setZero();
+  if (last_t_ns_ < bias_hold_until_ns_) k.template middleRows<9>(3).setZero();
 }
 
 template <int M>
@@ -206,8 +211,19 @@ ImuUpdate Mekf::update_imu(const ImuSample& sample) {
   const Eigen::Quaterniond dq = quat_exp(omega * dt_s);
   q_ = (q_ * dq).normalized();
   bias_rps_ += drift_rps2_ * dt_s;
-  // δθ' = R(dq)ᵀ·δθ − dt·δb − ½dt²·δḃ, δb' = δb + dt·δḃ, δḃ' = δḃ: P' = Φ·P·Φᵀ, by 3×3 blocks.
-  propagate_covariance(dq.toRotationMatrix().transpose(), dt_s);
+  // Velocity (GPS aiding, header): v̇ = R·f + g, so δv̇ = −R̂·[f×]·δθ (f_true = R̂(I + [δθ×])·f).
+  // The accelerometer's |a| gate does not apply: an INS uses every specific force.
+  const Eigen::Matrix3d r_hat = q_.toRotationMatrix();
+  Eigen::Matrix<double, 2, 3> g_velocity = Eigen::Matrix<double, 2, 3>::Zero();
+  if (velocity_tracking_) {
+    const Eigen::Vector3d f_ned = r_hat * accel;
+    velocity_ne_mps_ += dt_s * f_ned.head<2>();  // gravity has no horizontal part
+    propagated_ne_mps_ += dt_s * f_ned.head<2>();
+    g_velocity = -dt_s * (r_hat * skew(accel)).topRows<2>();
+    record_velocity(sample.t_mono_ns);
+  }
+  // δθ' = R(dq)ᵀ·δθ − dt·δb − ½dt²·δḃ, δb' = δb + dt·δḃ, δḃ' = δḃ, δv' = δv + G·δθ: P' = Φ·P·Φᵀ, by blocks.
+  propagate_covariance(dq.toRotationMatrix().transpose(), g_velocity, dt_s);
   const double q_angle = config_.gyro_noise_density_rps_rthz * config_.gyro_noise_density_rps_rthz * dt_s;
   const double q_bias = config_.gyro_bias_walk_rps_rts * config_.gyro_bias_walk_rps_rts * dt_s;
   const double q_drift = config_.gyro_bias_drift_walk_rps2_rts * config_.gyro_bias_drift_walk_rps2_rts * dt_s;
@@ -217,7 +233,15 @@ ImuUpdate Mekf::update_imu(const ImuSample& sample) {
   // The field direction's offset (EST-25): a slow walk, and a new calibration error once the frame
   // has turned far enough round that the field crosses the chip elsewhere.
   const double walk = config_.mag_direction_offset_walk_rps_rts;
-  p_.diagonal().tail<3>().array() += walk * walk * dt_s;
+  p_.diagonal().segment<3>(9).array() += walk * walk * dt_s;
+  if (velocity_tracking_) {
+    const double q_v = config_.velocity_walk_mps2_rthz * config_.velocity_walk_mps2_rthz * dt_s;
+    p_.diagonal().tail<2>().array() += q_v;
+    // A receiver silent for long (above 18 km, SiRF StarIII) leaves nothing to aid: park the states.
+    if (sample.t_mono_ns - last_velocity_fix_ns_ >
+        static_cast<std::int64_t>(config_.gps_velocity_timeout_s * 1e9))
+      park_velocity();
+  }
   const Eigen::Vector3d elevation_axis_ned = q_ * Eigen::Vector3d::UnitY();
   const double axis_heading_rad = std::atan2(elevation_axis_ned.y(), elevation_axis_ned.x());
   if (std::abs(wrap_pi(axis_heading_rad - field_offset_heading_rad_)) >
@@ -263,7 +287,11 @@ ImuUpdate Mekf::update_imu(const ImuSample& sample) {
   const Eigen::Vector3d up_meas = accel / accel_norm;
   const Eigen::Vector3d up_pred = q_.conjugate() * Eigen::Vector3d(0.0, 0.0, -1.0);
   Eigen::Vector3d residual = up_meas - up_pred;
-  if (config_.swing_freq_hz > 0.0) {
+  // With GPS velocity (EST-28) the swing is no longer the accelerometer's error to notch out: the
+  // velocity takes it as the acceleration it is. Left in, it raises R below (its power is the
+  // string's, slow lean included), so a swinging payload leans on the velocity and a still one keeps
+  // its gravity reference.
+  if (config_.swing_freq_hz > 0.0 && !velocity_tracking_) {
     // Pendulum notch (header): band-pass the residual in the payload frame, take that part out.
     // Semi-implicit Euler: ω0·dt = 0.006 at 200 Hz, so the band-pass's peak stays within 0.1 % of 1.
     const Eigen::Matrix3d r_elev_to_base = (rot_z(az_joint_rad_) * rot_y(el_joint_rad_)).toRotationMatrix();
@@ -304,13 +332,23 @@ ImuUpdate Mekf::update_imu(const ImuSample& sample) {
         1.0, std::max(dt_s / config_.accel_disturbance_avg_s, 1.0 / static_cast<double>(accel_updates_)));
     innovation_power_ += alpha * (0.5 * residual.squaredNorm() - innovation_power_);
   }
-  const double excess = std::max(0.0, innovation_power_ - 1.1 * expected_power);
+  // Aided (EST-28, below), the excess is weighed 130× more heavily: the 20 s average's own noise (2 %)
+  // must not read as a lean, so only power beyond twice what noise explains counts.
+  const double excess = std::max(0.0, innovation_power_ - (velocity_tracking_ ? 2.0 : 1.1) * expected_power);
+  // With GPS velocity (EST-28) the excess is weighed as the string's slow lean, coloured over the
+  // averaging time, not as sway of τ_c = 0.15 s: at 0.15 s the 200 samples a second outvoted the 1 Hz
+  // velocity twentyfold in the slow band (the pendulum test: 0.38° with or without the velocity). And
+  // no floor: the bias is observed through the velocity too. A still payload has no excess and keeps
+  // its full gravity reference (without it, the velocity alone held the tilt to 0.1° instead of 0.01°).
+  const double corr_time_s =
+      velocity_tracking_ ? config_.accel_disturbance_avg_s : config_.accel_disturbance_corr_time_s;
   const double wn = config_.min_tilt_natural_freq_rps;
   const double r_accel_max =
-      config_.gyro_bias_walk_rps_rts * config_.gyro_bias_walk_rps_rts / (wn * wn * wn * wn * dt_s);
+      velocity_tracking_
+          ? std::numeric_limits<double>::infinity()
+          : config_.gyro_bias_walk_rps_rts * config_.gyro_bias_walk_rps_rts / (wn * wn * wn * wn * dt_s);
   const double r_accel =
-      std::min(std::max(r_accel_noise_, r_accel_max),
-               r_accel_noise_ + (2.0 * config_.accel_disturbance_corr_time_s / dt_s) * excess);
+      std::min(std::max(r_accel_noise_, r_accel_max), r_accel_noise_ + (2.0 * corr_time_s / dt_s) * excess);
 
   const Eigen::Matrix3d s = hph + Eigen::Matrix3d::Identity() * r_accel;
   const Eigen::Matrix<double, kStates, 3> pht = p_.leftCols<3>() * h_theta.transpose();
@@ -397,6 +435,11 @@ MagUpdate Mekf::update_mag(const MagSample& sample, double el_joint_rad) {
   VecX k = pht / s;
   const Eigen::Vector3d down_body = r_hat.transpose() * Eigen::Vector3d::UnitZ();
   k.head<3>() = down_body * down_body.dot(k.head<3>());
+  // Nor does it move the velocity (EST-28): its innovation carries the tilt error (by tan(dip)), which
+  // this gain does not correct; through the velocity's correlation with the tilt that part would go
+  // into the velocity instead, and the GPS would then find no tilt to correct (the still pendulum
+  // test: the tilt's σ stuck at 1.3° for 80 s).
+  k.tail<2>().setZero();
   hold_bias_rows<1>(k);
   apply_correction(k * innovation);
   joseph_update<1>(k, pht, Eigen::Matrix<double, 1, 1>(s));
@@ -417,7 +460,7 @@ void Mekf::update_field_direction(const Eigen::Vector3d& m_elev, double field_ut
   const Eigen::Vector3d residual = m_elev / field_ut - pred - r_az_to_elev * field_offset_;
   Eigen::Matrix<double, 3, kStates> h = Eigen::Matrix<double, 3, kStates>::Zero();
   h.leftCols<3>() = skew(pred);  // dir_true ≈ pred + pred × δθ, as for gravity
-  h.rightCols<3>() = r_az_to_elev;
+  h.middleCols<3>(9) = r_az_to_elev;
   const double noise = config_.mag_noise_ut / field_ut;
   const Eigen::Matrix<double, kStates, 3> pht = p_ * h.transpose();
   const Eigen::Matrix3d s = h * pht + Eigen::Matrix3d::Identity() * (noise * noise);
@@ -434,6 +477,81 @@ void Mekf::update_field_direction(const Eigen::Vector3d& m_elev, double field_ut
   hold_bias_rows<3>(k);
   apply_correction(k * residual);
   joseph_update<3>(k, pht, s);
+}
+
+void Mekf::park_velocity() {
+  velocity_tracking_ = false;
+  p_.middleRows<2>(12).setZero();
+  p_.middleCols<2>(12).setZero();
+  velocity_history_count_ = 0;
+}
+
+void Mekf::record_velocity(std::int64_t t_ns) {
+  const std::size_t n = velocity_history_.size();
+  if (velocity_history_count_ > 0) {
+    const VelocityPoint& last = velocity_history_[(velocity_history_next_ + n - 1) % n];
+    if (t_ns - last.t_ns < kVelocityHistoryStepNs) return;
+  }
+  velocity_history_[velocity_history_next_] = VelocityPoint{t_ns, propagated_ne_mps_};
+  velocity_history_next_ = (velocity_history_next_ + 1) % n;
+  velocity_history_count_ = std::min(velocity_history_count_ + 1, n);
+}
+
+Eigen::Vector2d Mekf::velocity_at(std::int64_t t_ns) const {
+  // The best estimate of the velocity at t: the current one less what the accelerometer added since
+  // (the history holds the running integral of R̂·f, which corrections never touch).
+  const std::size_t n = velocity_history_.size();
+  if (velocity_history_count_ == 0) return velocity_ne_mps_;
+  VelocityPoint after = velocity_history_[(velocity_history_next_ + n - 1) % n];
+  if (t_ns >= after.t_ns) return velocity_ne_mps_;  // within one history step of now
+  for (std::size_t i = 1; i < velocity_history_count_; ++i) {
+    const VelocityPoint& before = velocity_history_[(velocity_history_next_ + n - 1 - i) % n];
+    if (before.t_ns <= t_ns) {
+      const double u =
+          static_cast<double>(t_ns - before.t_ns) / static_cast<double>(after.t_ns - before.t_ns);
+      const Eigen::Vector2d then =
+          before.integral_ne_mps + u * (after.integral_ne_mps - before.integral_ne_mps);
+      return velocity_ne_mps_ - (propagated_ne_mps_ - then);
+    }
+    after = before;
+  }
+  return velocity_ne_mps_ - (propagated_ne_mps_ - after.integral_ne_mps);  // before the history: its start
+}
+
+VelocityUpdate Mekf::update_gps_velocity(std::int64_t t_fix_mono_ns, double north_mps, double east_mps) {
+  if (!config_.gps_velocity_aiding) return VelocityUpdate::disabled;
+  if (!initialised_) return VelocityUpdate::not_initialised;
+  if (!std::isfinite(north_mps) || !std::isfinite(east_mps)) return VelocityUpdate::rejected;
+  const Eigen::Vector2d measured(north_mps, east_mps);
+  const double r = config_.gps_velocity_sigma_mps * config_.gps_velocity_sigma_mps;
+  if (!velocity_tracking_) {
+    // First fix (or the first after an outage): the velocity starts at the receiver's, uncorrelated.
+    velocity_tracking_ = true;
+    velocity_ne_mps_ = measured;
+    p_.middleRows<2>(12).setZero();
+    p_.middleCols<2>(12).setZero();
+    p_.block<2, 2>(12, 12) = Eigen::Matrix2d::Identity() * r;
+    velocity_history_count_ = 0;
+    last_velocity_fix_ns_ = t_fix_mono_ns;
+    velocity_rejects_ = 0;
+    return VelocityUpdate::initialised;
+  }
+  const Eigen::Vector2d residual = measured - velocity_at(t_fix_mono_ns);
+  const Eigen::Matrix2d s = p_.block<2, 2>(12, 12) + Eigen::Matrix2d::Identity() * r;
+  const double gate = config_.gps_velocity_gate_sigma;
+  if (residual.dot(s.ldlt().solve(residual)) > gate * gate) {
+    // A receiver glitch, or (if it persists) a velocity that has run off: start it over.
+    if (++velocity_rejects_ >= config_.gps_velocity_reinit_after_rejects) park_velocity();
+    return VelocityUpdate::rejected;
+  }
+  velocity_rejects_ = 0;
+  last_velocity_fix_ns_ = t_fix_mono_ns;
+  const Eigen::Matrix<double, kStates, 2> pht = p_.middleCols<2>(12);  // H = [0 … 0 I₂]
+  Eigen::Matrix<double, kStates, 2> k = pht * s.inverse();
+  hold_bias_rows<2>(k);
+  apply_correction(k * residual);
+  joseph_update<2>(k, pht, s);
+  return VelocityUpdate::ok;
 }
 
 AttitudeEstimate Mekf::estimate() const {
@@ -457,6 +575,8 @@ AttitudeEstimate Mekf::estimate() const {
   e.accel_rejected_count = accel_rejected_count_;
   e.mag_rejected_count = mag_rejected_count_;
   e.accel_disturbance_rad = std::sqrt(std::max(0.0, innovation_power_));
+  e.velocity_aided = velocity_tracking_;
+  e.velocity_ne_mps = velocity_ne_mps_;
   e.declination_rad = config_.declination_rad;
   e.inclination_rad = inclination_valid_ && config_.mag_tilt_reference
                           ? inclination_rad_

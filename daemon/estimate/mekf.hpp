@@ -1,7 +1,7 @@
 #pragma once
 // The default attitude filter: a multiplicative EKF on the elevation frame's attitude q_elev_to_ned
-// with the gyro bias and its drift as states, and the magnetometer's direction offset (error state δθ
-// in the body frame, δb, δḃ, δo; 12×12 covariance).
+// with the gyro bias and its drift as states, the magnetometer's direction offset, and the horizontal
+// velocity (error state δθ in the body frame, δb, δḃ, δo, δv; 14×14 covariance).
 //
 // - Propagation: gyro (chip → elevation frame by the mounting rotation) minus bias; process noise from
 //   the datasheet angle random walk, the bias random walk, and the gyro scale tolerance over a fast
@@ -35,8 +35,19 @@
 //   azimuth frame: over minutes the accelerometer's average (sway is zero-mean) calibrates it, within
 //   the pendulum's period the field is the reference. The error depends on where the field crosses
 //   the chip, so once the frame has turned 30° round the offset is taken as unknown again.
+// - GPS velocity (EST-28): the accelerometer read as what it is, a specific force. Two more states, the
+//   horizontal velocity (NED), propagated with R̂·f and corrected with the receiver's 1 Hz velocity;
+//   an attitude error δθ turns the sensed force and the velocity drifts by −R̂·[f×]·δθ, so the tilt is
+//   observed through the velocity whatever the string does (the accelerometer's gravity reference
+//   cannot tell a steadily pushed pendulum's lean from tilt: a balloon's pivot is pushed by the wind,
+//   tests/bench/README.md). With the velocity aiding, the gravity reference's floor goes: its adaptive
+//   R then rises as far as the swing asks. The receiver's fix time is its report's arrival less a
+//   configured latency; the estimate is compared at that time through a short history.
 // No allocation in the per-sample path (fixed-size Eigen types only).
+#include <array>
 #include <cmath>
+#include <cstddef>
+#include <cstdint>
 #include <numbers>
 
 #include <Eigen/Dense>
@@ -131,7 +142,19 @@ struct MekfConfig {
   double initial_bias_sigma_rps = 20.0 / 1.7320508075688772 * std::numbers::pi / 180.0;
   double max_dt_s = 0.1;
   double declination_rad = 0.0;
+  // GPS velocity aiding (header, EST-28); `[estimate] gps_velocity_aiding`. Its 1σ per horizontal axis:
+  // SiRF StarIII "Velocity 0.1 m/s" (Globalsat EM-406A/EM-408 manuals). The velocity's own walk: the
+  // accelerometer's 400 µg/√Hz (0.004 m/s²/√Hz, PS-MPU-6000A) ⚠ widened ×2.5 for what the INS does not
+  // model (the antenna's lever arm, cross-axis sensitivity ±2 %, the gimbal's vibration).
+  bool gps_velocity_aiding = true;
+  double gps_velocity_sigma_mps = 0.1;
+  double velocity_walk_mps2_rthz = 0.01;
+  double gps_velocity_gate_sigma = 5.0;
+  int gps_velocity_reinit_after_rejects = 5;
+  double gps_velocity_timeout_s = 5.0;  // no fix for this long: the states are parked
 };
+
+enum class VelocityUpdate : std::uint8_t { ok, initialised, disabled, not_initialised, rejected };
 
 class Mekf final : public AttitudeEstimator {
  public:
@@ -144,6 +167,11 @@ class Mekf final : public AttitudeEstimator {
     inclination_valid_ = std::isfinite(inclination_rad) && std::abs(inclination_rad) < std::numbers::pi / 2.0;
   }
   AttitudeEstimate estimate() const override;
+  // The receiver's horizontal velocity, valid at t_fix_mono_ns (EST-28).
+  VelocityUpdate update_gps_velocity(std::int64_t t_fix_mono_ns, double north_mps, double east_mps);
+  void aid_gps_velocity(std::int64_t t_fix_mono_ns, double north_mps, double east_mps) override {
+    update_gps_velocity(t_fix_mono_ns, north_mps, east_mps);
+  }
 
   // Start from a known bias (start-up capture or the persisted, temperature-tagged value).
   void set_gyro_bias(const Eigen::Vector3d& bias_rps, double sigma_rps);
@@ -170,8 +198,8 @@ class Mekf final : public AttitudeEstimator {
 
  private:
   // Error state: δθ (body frame), δb (gyro bias), δḃ (bias drift), δo (the field direction's offset,
-  // azimuth frame, EST-25).
-  static constexpr int kStates = 12;
+  // azimuth frame, EST-25), δv (horizontal velocity, north and east, EST-28).
+  static constexpr int kStates = 14;
   using MatP = Eigen::Matrix<double, kStates, kStates>;
   using VecX = Eigen::Matrix<double, kStates, 1>;
   void initialise_from_accel(const Eigen::Vector3d& up_body);
@@ -180,7 +208,10 @@ class Mekf final : public AttitudeEstimator {
   // (MekfConfig::gyro_bias_hold_*).
   template <int M>
   void hold_bias_rows(Eigen::Matrix<double, kStates, M>& k) const;
-  void propagate_covariance(const Eigen::Matrix3d& a, double dt_s);
+  void propagate_covariance(const Eigen::Matrix3d& a, const Eigen::Matrix<double, 2, 3>& g, double dt_s);
+  void park_velocity();
+  void record_velocity(std::int64_t t_ns);
+  Eigen::Vector2d velocity_at(std::int64_t t_ns) const;
   // The field's direction as a tilt reference (EST-25), after the heading update.
   void update_field_direction(const Eigen::Vector3d& m_elev, double field_ut, double el_joint_rad);
   void reset_field_offset();
@@ -226,6 +257,21 @@ class Mekf final : public AttitudeEstimator {
   double field_offset_heading_rad_ = 0.0;  // the elevation axis's heading when it was last reset
   double inclination_rad_ = 0.0;
   bool inclination_valid_ = false;
+  // GPS velocity aiding (EST-28): the states, and the running integral of R̂·f over the last 1.28 s
+  // (the receiver's report arrives after its fix).
+  bool velocity_tracking_ = false;
+  Eigen::Vector2d velocity_ne_mps_ = Eigen::Vector2d::Zero();
+  Eigen::Vector2d propagated_ne_mps_ = Eigen::Vector2d::Zero();
+  std::int64_t last_velocity_fix_ns_ = 0;
+  int velocity_rejects_ = 0;
+  struct VelocityPoint {
+    std::int64_t t_ns = 0;
+    Eigen::Vector2d integral_ne_mps = Eigen::Vector2d::Zero();
+  };
+  static constexpr std::int64_t kVelocityHistoryStepNs = 10'000'000;
+  std::array<VelocityPoint, 128> velocity_history_{};
+  std::size_t velocity_history_next_ = 0;
+  std::size_t velocity_history_count_ = 0;
 };
 
 }  // namespace pointing::estimate

@@ -103,3 +103,41 @@ TEST_F(PipelineSky, ThePaperEstimatorKeepsItsConstantDeclination) {
 
 }  // namespace
 }  // namespace pointing::app
+
+// EST-28: the receiver's velocity (RMC speed and track) reaches our estimator as north/east
+// components; a report without a velocity of its own, and the paper's estimator, take none.
+namespace pointing::app {
+namespace {
+
+GpsFix velocity_fix(std::int64_t t_mono_ns, double speed_mps, double track_deg, bool velocity_valid) {
+  GpsFix f;
+  f.t_mono_ns = t_mono_ns;
+  f.mode = GpsFixMode::fix_3d;
+  f.position_valid = true;
+  f.speed_mps = speed_mps;
+  f.track_deg = track_deg;
+  f.velocity_valid = velocity_valid;
+  return f;
+}
+
+TEST_F(PipelineSky, TheReceiversVelocityReachesOurEstimator) {
+  start(config::Algorithms::ours);
+  tick();
+  queues_->gps.push(velocity_fix(info_.t_wake_ns, 10.0, 90.0, false));
+  EXPECT_FALSE(tick().velocity_aided);  // a GGA's report: the speed is state, not this solution's
+  queues_->gps.push(velocity_fix(info_.t_wake_ns, 10.0, 90.0, true));
+  const PipelineSnapshot s = tick();
+  EXPECT_TRUE(s.velocity_aided);
+  EXPECT_NEAR(s.velocity_north_mps, 0.0, 1e-6);
+  EXPECT_NEAR(s.velocity_east_mps, 10.0, 1e-6);
+}
+
+TEST_F(PipelineSky, ThePaperEstimatorTakesNoVelocity) {
+  start(config::Algorithms::paper);
+  tick();
+  queues_->gps.push(velocity_fix(info_.t_wake_ns, 10.0, 90.0, true));
+  EXPECT_FALSE(tick().velocity_aided);
+}
+
+}  // namespace
+}  // namespace pointing::app

@@ -108,6 +108,24 @@ TEST(LoadConfig, GyroBiasDriftStatesAreOptIn) {
   EXPECT_THAT(bad.error(), HasSubstr("estimate.gyro_bias_drift_states"));
 }
 
+// EST-28: the GPS velocity aiding is on by default; the receiver's report latency is bounded.
+TEST(LoadConfig, GpsVelocityAidingIsOnByDefaultAndItsLatencyIsChecked) {
+  testing::TempFile none("");
+  auto on = load_config(none.path());
+  ASSERT_TRUE(on) << on.error();
+  EXPECT_TRUE(on->estimate.ours.gps_velocity_aiding);
+  EXPECT_DOUBLE_EQ(on->devices.gps.fix_latency_s, 0.0);
+  testing::TempFile set("[estimate]\ngps_velocity_aiding = false\n[gps]\nfix_latency_s = 0.45\n");
+  auto off = load_config(set.path());
+  ASSERT_TRUE(off) << off.error();
+  EXPECT_FALSE(off->estimate.ours.gps_velocity_aiding);
+  EXPECT_DOUBLE_EQ(off->devices.gps.fix_latency_s, 0.45);
+  testing::TempFile wrong("[gps]\nfix_latency_s = 3.0\n");
+  auto bad = load_config(wrong.path());
+  ASSERT_FALSE(bad);
+  EXPECT_THAT(bad.error(), HasSubstr("gps.fix_latency_s"));
+}
+
 TEST(LoadConfig, TheFieldDirectionTiltReferenceIsOnByDefaultAndCanBeTurnedOff) {
   testing::TempFile none("");
   auto on = load_config(none.path());

@@ -11,7 +11,7 @@ target_link_libraries(pointing_fusion_eval PUBLIC pointing_options pointing_esti
                                                   pointing_disturbance nlohmann_json::nlohmann_json)
 
 pointing_add_test(NAME estimate_tests
-  SOURCES tkj_kalman_test.cpp mekf_test.cpp fusion_test.cpp gyro_bias_test.cpp mag_calibration_test.cpp mag_planar_fit_test.cpp
+  SOURCES tkj_kalman_test.cpp mekf_test.cpp mekf_gps_velocity_test.cpp fusion_test.cpp gyro_bias_test.cpp mag_calibration_test.cpp mag_planar_fit_test.cpp
           sensor_models_test.cpp accel_calibration_test.cpp mekf_field_direction_test.cpp
           mekf_field_gate_test.cpp
   LIBS pointing_fusion_eval)

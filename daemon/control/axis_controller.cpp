@@ -20,7 +20,7 @@ AzAxisOutput AzAxisController::step(const AzAxisInput& in, double dt_s) {
   const double ff_rate = cfg_.feedforward ? in.ref_rate_rps : 0.0;
   switch (cfg_.drive) {
     case AzDrive::velocity: {
-      const double rate = rate_pid_.step(in.ref_rad, in.meas_rad, dt_s, ff_rate);
+      const double rate = rate_pid_.step(in.ref_rad + ff_rate * in.delay_s, in.meas_rad, dt_s, ff_rate);
       out.joint_rate_rps = std::clamp(rate, -cfg_.max_rate_rps, cfg_.max_rate_rps);
       out.joint_rad = in.ref_rad;
       break;
@@ -30,12 +30,13 @@ AzAxisOutput AzAxisController::step(const AzAxisInput& in, double dt_s) {
       lead_rate_rps_ += (tau_s > dt_s ? dt_s / tau_s : 1.0) * (ff_rate - lead_rate_rps_);
       const double lead_s =
           in.calm && cfg_.calm_position_lead_s > 0.0 ? cfg_.calm_position_lead_s : cfg_.position_lead_s;
-      out.joint_rad = in.ref_rad + lead_rate_rps_ * lead_s;
+      out.joint_rad = in.ref_rad + lead_rate_rps_ * (lead_s + in.delay_s);
       out.joint_rate_rps = ff_rate;
       break;
     }
     case AzDrive::pwm: {
-      const double volts = pwm_pid_.step(in.ref_rad, in.meas_rad, dt_s, ff_rate * cfg_.back_emf_v_per_rps);
+      const double volts = pwm_pid_.step(in.ref_rad + ff_rate * in.delay_s, in.meas_rad, dt_s,
+                                         ff_rate * cfg_.back_emf_v_per_rps);
       out.pwm_duty = std::clamp(volts / cfg_.supply_v, -1.0, 1.0);
       out.joint_rad = in.ref_rad;
       break;

@@ -74,6 +74,9 @@ struct AzAxisInput {
   double meas_rad = 0.0;      // encoder
   double meas_rate_rps = 0.0;
   bool calm = false;  // the servo runs its calm position gains (CalmDetector)
+  // From the reference's instant (its attitude sample) to when the command takes effect on average:
+  // the reference is carried that far ahead with the feed-forward rate (CTL-24).
+  double delay_s = 0.0;
 };
 
 struct AzAxisOutput {

@@ -5,6 +5,16 @@
 
 namespace pointing::control {
 
+double az_joint_at(const AzServoState& reading, std::int64_t t_mono_ns) {
+  // Only across a gap a reading can have (a few of the servo's read cycles); beyond it the rate says
+  // nothing about where the joint went, and an unset time (0) means "the reading's own instant".
+  constexpr std::int64_t kMaxCarryNs = 50'000'000;
+  const std::int64_t gap_ns = t_mono_ns - reading.t_mono_ns;
+  if (t_mono_ns <= 0 || reading.t_mono_ns <= 0 || gap_ns > kMaxCarryNs || gap_ns < -kMaxCarryNs)
+    return reading.joint_rad;
+  return reading.joint_rad + reading.joint_rate_rps * (static_cast<double>(gap_ns) * 1e-9);
+}
+
 PointingController::PointingController(const PointingControllerConfig& config)
     : cfg_(config),
       modes_(config.mode),
@@ -42,7 +52,12 @@ ControlOutputs PointingController::step(const ControlInputs& in) {
   const double el_rate_est = (el_est - el_est_prev_rad_) / dt_s;
   el_est_prev_rad_ = el_est;
 
-  const JointAngles joints{in.az_servo.joint_rad, el_est};
+  // The base attitude pairs the estimate with the encoder as one instant, but the encoder's reading is
+  // older (bench: 0.24–30 ms apart, 5.8 ms typical, against the IMU's 2 ms): at the turbulent spin's
+  // 26 °/s RMS, 5 ms is 0.13°, all of it pointing error (bench turbulent 9001: the azimuth error was
+  // 8.4 ms × the base rate, 0.24° RMS). So the angle is carried to the attitude's instant with the
+  // servo's own rate (its 0.69 °/s units cost 0.003° over 5 ms).
+  const JointAngles joints{az_joint_at(in.az_servo, in.attitude.t_mono_ns), el_est};
   const Eigen::Matrix3d r_elev = in.attitude.q_elev_to_ned.normalized().toRotationMatrix();
   const Eigen::Matrix3d r_base = base_from_elevation(r_elev, joints);
   const Eigen::Vector3d boresight = r_elev.col(0);
@@ -50,7 +65,7 @@ ControlOutputs PointingController::step(const ControlInputs& in) {
   // Base rate in base axes from the gyro on the elevation frame, removing the joints' own motion:
   // ω_elev = (Rz·Ry)ᵀ ω_base + Ryᵀ ẑ·az_rate + ŷ·el_rate  ⇒  ω_base = Rz·Ry(ω_elev − ŷ·el_rate) − ẑ·az_rate.
   const Eigen::Vector3d omega_base =
-      rot_z(in.az_servo.joint_rad) * rot_y(el_est) *
+      rot_z(joints.az_rad) * rot_y(el_est) *
           (in.attitude.gyro_elev_rps - Eigen::Vector3d::UnitY() * el_rate_est) -
       Eigen::Vector3d::UnitZ() * in.az_servo.joint_rate_rps;
   ControlOutputs out;
@@ -195,9 +210,18 @@ void PointingController::command_tracking(const ControlInputs& in, const Eigen::
       inverse_rates(in.target.azel, in.target.sky_rates_rps, r_base, omega_base, cfg_.el_limits);
   out.az.calm_gains = calm_.calm();
 
-  const AzAxisOutput az = az_.step(
-      {inv.joints.az_rad, rates.az_rps, in.az_servo.joint_rad, in.az_servo.joint_rate_rps, out.az.calm_gains},
-      dt_s);
+  // CTL-24: the reference is for the attitude's instant, but the servo acts on it later: the sample's
+  // age at this tick, plus half a period on average while the goal is held until the next (the bench's
+  // turbulent 9001 still lagged the base by 6.3 ms after CTL-23). Not counted: the servo's own bus
+  // and update delay (⚠ no datasheet figure; the MX-28's Return Delay Time is the reply's, 0.5 ms).
+  const double sample_age_s =
+      in.attitude.t_mono_ns > 0
+          ? std::clamp(static_cast<double>(in.t_mono_ns - in.attitude.t_mono_ns) * 1e-9, 0.0, kMaxSampleAgeS)
+          : 0.0;
+  const double delay_s = sample_age_s + 0.5 / cfg_.loop_rate_hz;
+  const AzAxisOutput az = az_.step({inv.joints.az_rad, rates.az_rps, in.az_servo.joint_rad,
+                                    in.az_servo.joint_rate_rps, out.az.calm_gains, delay_s},
+                                   dt_s);
   switch (az.drive) {
     case AzDrive::velocity:
       out.az.mode = AzCommandMode::velocity;

@@ -41,6 +41,7 @@ struct PointingControllerConfig {
 
 struct AttitudeInput {
   bool valid = false;
+  std::int64_t t_mono_ns = 0;  // the attitude's instant (its last IMU sample); 0: taken as the encoder's
   Eigen::Quaterniond q_elev_to_ned = Eigen::Quaterniond::Identity();  // from daemon/estimate
   Eigen::Vector3d gyro_elev_rps = Eigen::Vector3d::Zero();            // bias-corrected rate, elevation axes
 };
@@ -81,6 +82,11 @@ struct ControlOutputs {
   double pointing_error_rad = 0.0;  // angle between the estimated boresight and the target
 };
 
+// The azimuth joint at t_mono_ns, carried from the encoder's reading with its rate (a reading is
+// older than the attitude it is paired with); the reading itself if either time is unset or they lie
+// more than 50 ms apart.
+double az_joint_at(const AzServoState& reading, std::int64_t t_mono_ns);
+
 class PointingController {
  public:
   explicit PointingController(const PointingControllerConfig& config = {});
@@ -115,6 +121,8 @@ class PointingController {
   bool joint_prev_valid_ = false;
   // The calm detector's spike tests are blanked until then (the magnetometer turn and 0.5 s after).
   static constexpr std::int64_t kTurnSpikeBlankNs = 500'000'000;
+  // An attitude older than this is not led further (a stalled IMU is the mode machine's business).
+  static constexpr double kMaxSampleAgeS = 0.02;
   std::int64_t turn_spike_blank_until_ns_ = 0;
   Mode previous_mode_ = Mode::init;
   double el_cmd_rad_ = 0.0;

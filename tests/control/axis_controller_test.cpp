@@ -45,6 +45,26 @@ TEST(AzAxis, PositionDriveLeadsByRateOverLoopGain) {
   EXPECT_NEAR(out.joint_rad, 1.0 + 0.2 / 27.6, 1e-12);
 }
 
+// CTL-24: the command's delay (the sample's age plus half a period) adds to the lead: the reference
+// is carried to when the servo acts on it, in each drive.
+TEST(AzAxis, TheCommandsDelayIsAddedToTheLead) {
+  AzAxisController az;
+  az.reset(0.0);
+  AzAxisOutput out;
+  for (int k = 0; k < 200; ++k) out = az.step({1.0, 0.5, 1.0, 0.5, false, 0.004}, kDt);
+  EXPECT_NEAR(out.joint_rad, 1.0 + 0.5 * (az.config().position_lead_s + 0.004), 1e-9);
+  AzAxisConfig vc;
+  vc.drive = AzDrive::velocity;
+  AzAxisController with_delay(vc), without(vc);
+  with_delay.reset(1.0);
+  without.reset(1.0);
+  // The measured joint sits on the undelayed reference: only the delay's carry is error.
+  // (A slow rate, so the first step stays inside the PID's slew limit.)
+  const double rate_with = with_delay.step({1.0, 0.05, 1.0, 0.05, false, 0.004}, kDt).joint_rate_rps;
+  const double rate_without = without.step({1.0, 0.05, 1.0, 0.05, false, 0.0}, kDt).joint_rate_rps;
+  EXPECT_GT(rate_with - rate_without, 0.5 * vc.rate_pid.kp * 0.05 * 0.004);
+}
+
 TEST(AzAxis, PositionLeadRateIsLowPassedLongerWhileCalm) {
   // Hunting readout: ±2.6 °/s alternating each tick on a steady 0.2 °/s; the goal must not carry it.
   AzAxisConfig cfg;

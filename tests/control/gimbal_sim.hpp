@@ -62,6 +62,15 @@ class GimbalSim {
         last_reading_.joint_rad = past_joint_rad_.front();
       }
     }
+    if (timed_reading_lag_ticks > 0) {
+      // The reading the servo gave that many ticks ago, with its own time; the attitude is now's.
+      past_readings_.push_back(
+          AzServoState{in.t_mono_ns, az_.present_joint_rad(), az_.present_joint_rate_rps()});
+      if (past_readings_.size() > static_cast<std::size_t>(timed_reading_lag_ticks) + 1)
+        past_readings_.erase(past_readings_.begin());
+      last_reading_ = past_readings_.front();
+      in.attitude.t_mono_ns = in.t_mono_ns;
+    }
     in.az_servo = last_reading_;
     ++ticks_;
     in.target = target;
@@ -87,11 +96,14 @@ class GimbalSim {
   bool jittered_reading_times = false;  // the reading's timestamp 0–2.4 ms before the tick
   double gyro_scale_error = 0.0;        // the gyro reads (1 + this) × the true rate
   int reading_lag_ticks = 0;            // the encoder's angle is this many ticks old
-  double true_error_rad = 0.0;          // boresight vs target at the last tick, truth
+  // The reading is this many ticks old and stamped with its time, and the attitude with its own.
+  int timed_reading_lag_ticks = 0;
+  double true_error_rad = 0.0;  // boresight vs target at the last tick, truth
 
  private:
   AzServoState last_reading_{};
   std::vector<double> past_joint_rad_;
+  std::vector<AzServoState> past_readings_;
   long ticks_ = 0;
   void apply(const ControlOutputs& out) {
     switch (out.az.mode) {

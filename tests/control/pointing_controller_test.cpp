@@ -69,6 +69,26 @@ TEST(PointingController, StabilisesAgainstBaseMotionBetterThanPaper) {
   EXPECT_LT(ours_rms * 3.0, paper_rms) << "ours " << ours_rms / kDeg << "° paper " << paper_rms / kDeg << "°";
 }
 
+// CTL-23: the encoder's reading is older than the attitude it is paired with; carried to the
+// attitude's instant with its rate, the base yawing at 26 °/s (the turbulent spin's RMS, CONTROL.md §4)
+// costs no more with a reading one tick (5 ms) old than with a fresh one. Uncarried it cost 0.13°.
+TEST(PointingController, AnEncoderReadingOlderThanTheAttitudeIsCarriedToItsInstant) {
+  auto base =
+      BaseMotion{[](double t) { return Eigen::Matrix3d(rot_z(26.0 * kDeg * t + 0.5 * std::sin(0.7 * t))); }};
+  const TargetInput target = fixed_target(1.0, 40.0 * kDeg);
+  GimbalSim fresh({}, base, 40.0 * kDeg);
+  GimbalSim old({}, base, 40.0 * kDeg);
+  old.timed_reading_lag_ticks = 1;
+  const double fresh_rms = run_rms(fresh, target, 15.0, 10.0);
+  const double old_rms = run_rms(old, target, 15.0, 10.0);
+  RecordProperty("fresh_rms_deg", std::to_string(fresh_rms / kDeg));
+  RecordProperty("old_rms_deg", std::to_string(old_rms / kDeg));
+  EXPECT_LT(old_rms, fresh_rms + 0.03 * kDeg)
+      << "fresh " << fresh_rms / kDeg << "° old " << old_rms / kDeg << "°";
+  // CTL-24: the goal held for a period lags by half of it; led by that, 0.16° became 0.11° here.
+  EXPECT_LT(fresh_rms, 0.13 * kDeg);
+}
+
 // CTL-12: tracking a moving target (sky rate feed-forward): 0.5 °/s in az, 0.1 °/s in el.
 TEST(PointingController, TracksMovingTarget) {
   GimbalSim sim({}, BaseMotion{[](double) { return Eigen::Matrix3d::Identity(); }}, 20.0 * kDeg);

@@ -347,8 +347,15 @@ ImuUpdate Mekf::update_imu(const ImuSample& sample) {
       velocity_tracking_
           ? std::numeric_limits<double>::infinity()
           : config_.gyro_bias_walk_rps_rts * config_.gyro_bias_walk_rps_rts / (wn * wn * wn * wn * dt_s);
-  const double r_accel =
-      std::min(std::max(r_accel_noise_, r_accel_max), r_accel_noise_ + (2.0 * corr_time_s / dt_s) * excess);
+  // And a lean is allowed for even where the excess sees none: a pendulum that leans without swinging
+  // reads "level" sample after sample, so its residual stays small while the estimate follows it (the
+  // bench's tethered 9001 with its calibration loaded: the tilt ran 2.7° off at a reported σ of 0.06°,
+  // and the velocity, five times refused, restarted every 9 s). Its floor is a lean of
+  // `lean_accel_mps2` coloured over the averaging time.
+  const double lean = velocity_tracking_ ? config_.lean_accel_mps2 / config_.gravity_mps2 : 0.0;
+  const double r_lean = (2.0 * corr_time_s / dt_s) * lean * lean;
+  const double r_accel = std::max(r_lean, std::min(std::max(r_accel_noise_, r_accel_max),
+                                                   r_accel_noise_ + (2.0 * corr_time_s / dt_s) * excess));
 
   const Eigen::Matrix3d s = hph + Eigen::Matrix3d::Identity() * r_accel;
   const Eigen::Matrix<double, kStates, 3> pht = p_.leftCols<3>() * h_theta.transpose();
@@ -474,6 +481,9 @@ void Mekf::update_field_direction(const Eigen::Vector3d& m_elev, double field_ut
   const Eigen::Vector3d down_body = q_.conjugate() * Eigen::Vector3d::UnitZ();
   k.topRows<3>() =
       ((Eigen::Matrix3d::Identity() - down_body * down_body.transpose()) * k.topRows<3>()).eval();
+  // Nor the velocity (EST-28), for the heading update's reason: the heading part of this innovation,
+  // which the projected gain does not correct, would go into the velocity through its correlation.
+  k.bottomRows<2>().setZero();
   hold_bias_rows<3>(k);
   apply_correction(k * residual);
   joseph_update<3>(k, pht, s);
@@ -539,9 +549,17 @@ VelocityUpdate Mekf::update_gps_velocity(std::int64_t t_fix_mono_ns, double nort
   const Eigen::Vector2d residual = measured - velocity_at(t_fix_mono_ns);
   const Eigen::Matrix2d s = p_.block<2, 2>(12, 12) + Eigen::Matrix2d::Identity() * r;
   const double gate = config_.gps_velocity_gate_sigma;
-  if (residual.dot(s.ldlt().solve(residual)) > gate * gate) {
-    // A receiver glitch, or (if it persists) a velocity that has run off: start it over.
-    if (++velocity_rejects_ >= config_.gps_velocity_reinit_after_rejects) park_velocity();
+  if (residual.dot(s.ldlt().solve(residual)) > gate * gate &&
+      residual.norm() > config_.gps_velocity_gate_floor_mps) {
+    // A receiver glitch, or (if it persists) a velocity that has run off because the tilt did: start
+    // the velocity over and reopen the tilt by a degree, so the fixes after pull it back.
+    if (++velocity_rejects_ >= config_.gps_velocity_reinit_after_rejects) {
+      park_velocity();
+      const Eigen::Vector3d down_body = q_.conjugate() * Eigen::Vector3d::UnitZ();
+      const double reopen = config_.gps_velocity_restart_tilt_sigma_rad;
+      p_.block<3, 3>(0, 0) +=
+          (Eigen::Matrix3d::Identity() - down_body * down_body.transpose()) * reopen * reopen;
+    }
     return VelocityUpdate::rejected;
   }
   velocity_rejects_ = 0;

@@ -150,6 +150,13 @@ struct MekfConfig {
   double gps_velocity_sigma_mps = 0.1;
   double velocity_walk_mps2_rthz = 0.01;
   double gps_velocity_gate_sigma = 5.0;
+  // … and never tighter than this (a tilt error of 0.3° drifts the velocity 0.05 m/s a second: that
+  // is for the velocity to correct, not to refuse).
+  double gps_velocity_gate_floor_mps = 0.5;
+  double gps_velocity_restart_tilt_sigma_rad = 1.0 * std::numbers::pi / 180.0;
+  // While aided, the gravity reference's floor: a lean of this acceleration (⚠ 0.001 m/s², 0.006°:
+  // chosen, not sourced; the slow band the bench's turbulent ascent left was 0.29°).
+  double lean_accel_mps2 = 0.001;
   int gps_velocity_reinit_after_rejects = 5;
   double gps_velocity_timeout_s = 5.0;  // no fix for this long: the states are parked
 };

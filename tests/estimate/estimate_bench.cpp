@@ -13,9 +13,10 @@ using pointing::estimate_test::Scenario;
 using pointing::estimate_test::ScenarioConfig;
 using pointing::estimate_test::ScenarioStep;
 
-std::vector<ScenarioStep> recorded_steps() {
+std::vector<ScenarioStep> recorded_steps(
+    pointing::estimate_test::Motion motion = pointing::estimate_test::Motion::turbulent) {
   ScenarioConfig c;
-  c.motion = pointing::estimate_test::Motion::turbulent;
+  c.motion = motion;
   Scenario sc(c, 42);
   std::vector<ScenarioStep> steps;
   for (int i = 0; i < 4000; ++i) {
@@ -49,6 +50,34 @@ void BM_MekfImuStepWithPendulumNotch(benchmark::State& state) {  // the bench's 
   }
 }
 BENCHMARK(BM_MekfImuStepWithPendulumNotch);
+
+// With the GPS velocity in use (EST-28: two more states, propagated each sample): the IMU step, and
+// one velocity update. The velocity is the still scenario's (zero) with no noise: the cost, not the fit.
+void BM_MekfImuStepVelocityAided(benchmark::State& state) {
+  const auto steps = recorded_steps(pointing::estimate_test::Motion::still);
+  pointing::estimate::Mekf f;
+  f.update_imu(steps[0].imu);
+  f.update_gps_velocity(steps[0].imu.t_mono_ns, 0.0, 0.0);
+  std::size_t i = 1;
+  for (auto _ : state) {
+    const auto& s = steps[i % steps.size()];
+    benchmark::DoNotOptimize(f.update_imu(s.imu));
+    if (i % 200 == 0) f.update_gps_velocity(s.imu.t_mono_ns, 0.0, 0.0);  // 1 Hz, and no timeout
+    ++i;
+  }
+}
+BENCHMARK(BM_MekfImuStepVelocityAided);
+
+void BM_MekfGpsVelocityUpdate(benchmark::State& state) {
+  const auto steps = recorded_steps(pointing::estimate_test::Motion::still);
+  pointing::estimate::Mekf f;
+  f.update_imu(steps[0].imu);
+  f.update_gps_velocity(steps[0].imu.t_mono_ns, 0.0, 0.0);
+  for (std::size_t i = 1; i < 100; ++i) f.update_imu(steps[i].imu);
+  const std::int64_t t = steps[99].imu.t_mono_ns;
+  for (auto _ : state) benchmark::DoNotOptimize(f.update_gps_velocity(t, 0.0, 0.0));
+}
+BENCHMARK(BM_MekfGpsVelocityUpdate);
 
 // Heading update, and with use_field_direction the field's direction as a tilt reference after it
 // (EST-25: a calibration and the WMM inclination given, as the daemon does).

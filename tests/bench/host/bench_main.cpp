@@ -2,9 +2,10 @@
 // prints the report (issue 6; tests/bench/README.md).
 //
 // usage: pointing-bench [--scenario NAME[,NAME...]] [--duration S] [--seed N] [--out DIR]
-//                       [--sides ours,paper] [--daemon PATH] [--config FILE]... [--dxl-protocol 1|2]
+//                       [--sides ours,paper] [--daemon PATH] [--config OVERLAY]... [--dxl-protocol 1|2]
 //                       [--no-plots] [--fault T:NAME]... [--no-calibration] [--calibration-timeout S]
 //                       [--no-accel-calibration] [--calibrate-in-motion]
+//   --config files are overlays on config/bench.toml (the fake devices), which always comes first.
 #include <sched.h>
 #include <unistd.h>
 
@@ -63,7 +64,7 @@ int usage() {
   std::fprintf(
       stderr,
       "usage: pointing-bench [--scenario NAME[,NAME...]] [--duration S] [--seed N] [--out DIR]\n"
-      "                      [--sides ours,paper] [--daemon PATH] [--config FILE]...\n"
+      "                      [--sides ours,paper] [--daemon PATH] [--config OVERLAY]...\n"
       "                      [--dxl-protocol 1|2] [--no-plots] [--fault T:NAME]...\n"
       "                      [--no-calibration] [--calibration-timeout S] [--no-accel-calibration]\n"
       "                      [--calibrate-in-motion]\n"
@@ -136,7 +137,10 @@ int main(int argc, char** argv) {
     }
   }
   const fs::path source_dir = POINTING_BENCH_SOURCE_DIR;
-  if (configs.empty()) configs.push_back((source_dir / "config" / "bench.toml").string());
+  // The bench's own configuration (the fake devices' paths) always comes first; --config files are
+  // overlays on it. (They used to replace it, so an overlay of one estimator key sent the daemon to
+  // the Pi's /dev/i2c-1 and /dev/ttyUSB0, and the run pointed 90° off with no device.)
+  configs.insert(configs.begin(), (source_dir / "config" / "bench.toml").string());
   out = fs::absolute(out);
   fs::create_directories(out);
   std::fprintf(stderr, "pointing-bench: %s\n", raise_device_priority().c_str());

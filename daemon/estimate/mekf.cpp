@@ -213,9 +213,9 @@ ImuUpdate Mekf::update_imu(const ImuSample& sample) {
   bias_rps_ += drift_rps2_ * dt_s;
   // Velocity (GPS aiding, header): v̇ = R·f + g, so δv̇ = −R̂·[f×]·δθ (f_true = R̂(I + [δθ×])·f).
   // The accelerometer's |a| gate does not apply: an INS uses every specific force.
-  const Eigen::Matrix3d r_hat = q_.toRotationMatrix();
   Eigen::Matrix<double, 2, 3> g_velocity = Eigen::Matrix<double, 2, 3>::Zero();
   if (velocity_tracking_) {
+    const Eigen::Matrix3d r_hat = q_.toRotationMatrix();
     const Eigen::Vector3d f_ned = r_hat * accel;
     velocity_ne_mps_ += dt_s * f_ned.head<2>();  // gravity has no horizontal part
     propagated_ne_mps_ += dt_s * f_ned.head<2>();

@@ -53,11 +53,16 @@ BENCHMARK(BM_MekfImuStepWithPendulumNotch);
 
 // With the GPS velocity in use (EST-28: two more states, propagated each sample): the IMU step, and
 // one velocity update. The velocity is the still scenario's (zero) with no noise: the cost, not the fit.
-void BM_MekfImuStepVelocityAided(benchmark::State& state) {
-  const auto steps = recorded_steps(pointing::estimate_test::Motion::still);
+pointing::estimate::Mekf aided_filter(const std::vector<ScenarioStep>& steps) {
   pointing::estimate::Mekf f;
   f.update_imu(steps[0].imu);
   f.update_gps_velocity(steps[0].imu.t_mono_ns, 0.0, 0.0);
+  return f;
+}
+
+void BM_MekfImuStepVelocityAided(benchmark::State& state) {
+  const auto steps = recorded_steps(pointing::estimate_test::Motion::still);
+  pointing::estimate::Mekf f = aided_filter(steps);
   std::size_t i = 1;
   for (auto _ : state) {
     const auto& s = steps[i % steps.size()];
@@ -70,9 +75,7 @@ BENCHMARK(BM_MekfImuStepVelocityAided);
 
 void BM_MekfGpsVelocityUpdate(benchmark::State& state) {
   const auto steps = recorded_steps(pointing::estimate_test::Motion::still);
-  pointing::estimate::Mekf f;
-  f.update_imu(steps[0].imu);
-  f.update_gps_velocity(steps[0].imu.t_mono_ns, 0.0, 0.0);
+  pointing::estimate::Mekf f = aided_filter(steps);
   for (std::size_t i = 1; i < 100; ++i) f.update_imu(steps[i].imu);
   const std::int64_t t = steps[99].imu.t_mono_ns;
   for (auto _ : state) benchmark::DoNotOptimize(f.update_gps_velocity(t, 0.0, 0.0));

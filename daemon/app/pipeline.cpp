@@ -289,6 +289,7 @@ std::int64_t Pipeline::tick(const TickInfo& info) noexcept {
   snap_.velocity_aided = est.velocity_aided;
   snap_.velocity_north_mps = est.velocity_aided ? est.velocity_ne_mps.x() : kNotProduced;
   snap_.velocity_east_mps = est.velocity_aided ? est.velocity_ne_mps.y() : kNotProduced;
+  snap_.at_rest = est.at_rest;
   copy_text(snap_.target_name, sizeof(snap_.target_name), have_sky_ ? sky_.target_name : "");
   snap_.target_az_deg = target_ok ? place.az_deg : kNotProduced;
   snap_.target_el_deg = target_ok ? place.el_deg : kNotProduced;

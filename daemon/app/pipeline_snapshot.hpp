@@ -34,6 +34,8 @@ struct PipelineSnapshot {
   bool velocity_aided = false;
   double velocity_north_mps = kNotProduced;
   double velocity_east_mps = kNotProduced;
+  // The IMU stands still and the zero-rate model holds the attitude (EST-29).
+  bool at_rest = false;
   double gyro_bias_dps = kNotProduced;
   bool heading_valid = false;
   // Samples the estimator refused since start: accelerometer off 1 g (sway, shock), magnetometer

@@ -65,6 +65,8 @@ void read_module_sections(Section& root, DaemonConfig& c) {
     e.ours.mag_tilt_reference = s.boolean("magnetic_tilt_reference", e.ours.mag_tilt_reference);
     // The GPS receiver's velocity as the accelerometer's reference (mekf.hpp, EST-28; on by default).
     e.ours.gps_velocity_aiding = s.boolean("gps_velocity_aiding", e.ours.gps_velocity_aiding);
+    // The zero-rate model while the IMU stands still (mekf.hpp, EST-29; on by default).
+    e.ours.rest_detection = s.boolean("rest_detection", e.ours.rest_detection);
     s.finish();
   }
   {

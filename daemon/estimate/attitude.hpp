@@ -38,6 +38,7 @@ struct AttitudeEstimate {
   // estimator's horizontal velocity (north, east).
   bool velocity_aided = false;
   Eigen::Vector2d velocity_ne_mps = Eigen::Vector2d::Zero();
+  bool at_rest = false;  // the IMU stands still: the zero-rate model holds the attitude (the MEKF's EST-29)
 };
 
 enum class ImuUpdate : std::uint8_t { ok, initialised, accel_rejected, bad_dt };

@@ -32,13 +32,30 @@ constexpr double kEnbwFactor = 1.11;
 double calibrated_field_ut(const MagCalibration& calibration) {
   return calibration.valid && calibration.field_ut > 0.0 ? calibration.field_ut : 0.0;
 }
+
+// The rest detector on the filter's own noise figures (the gyro shares the accelerometer's DLPF
+// setting, MPU-9150 CONFIG.DLPF_CFG).
+RestDetectorConfig rest_config(const MekfConfig& c) {
+  RestDetectorConfig r;
+  r.gyro_density_rps_rthz = c.gyro_noise_density_rps_rthz;
+  r.accel_density_g_rthz = c.accel_noise_density_g_rthz;
+  r.dlpf_hz = c.accel_dlpf_hz;
+  r.mag_noise_ut = c.mag_noise_ut;
+  return r;
+}
 }  // namespace
 
-Mekf::Mekf(const MekfConfig& config) : config_(config) {
+Mekf::Mekf(const MekfConfig& config) : config_(config), rest_(rest_config(config)) {
   const double sigma_g = config_.accel_noise_density_g_rthz * std::sqrt(kEnbwFactor * config_.accel_dlpf_hz);
   r_accel_noise_ = sigma_g * sigma_g;
   innovation_power_ = r_accel_noise_;
   expected_field_ut_ = calibrated_field_ut(config_.mag_calibration);
+  set_rest_norm_tolerance();
+}
+
+void Mekf::set_rest_norm_tolerance() {
+  // GyroBiasCapture's 2 % of a calibrated accelerometer, wider by what an uncalibrated chip may read.
+  rest_.set_accel_norm_tol(0.02 + (config_.accel_correction.calibrated ? 0.0 : kUncalibratedAccelNormError));
 }
 
 void Mekf::set_mag_calibration(const MagCalibration& calibration) {
@@ -92,6 +109,7 @@ void Mekf::initialise_from_accel(const Eigen::Vector3d& up_body) {
   p_.block<3, 3>(6, 6) = Eigen::Matrix3d::Identity() * drift_sigma * drift_sigma;
   reset_field_offset();
   park_velocity();
+  rest_.reset();
 }
 
 void Mekf::apply_correction(const VecX& dx) {
@@ -102,18 +120,52 @@ void Mekf::apply_correction(const VecX& dx) {
   velocity_ne_mps_ += dx.tail<2>();
 }
 
-void Mekf::propagate_covariance(const Eigen::Matrix3d& a, const Eigen::Matrix<double, 2, 3>& g, double dt_s) {
+void Mekf::propagate_covariance(const Eigen::Matrix3d& a, const Eigen::Matrix<double, 2, 3>& g, double dt_s,
+                                bool gyro_integrated) {
   // Φ = [A −dt·I −½dt²·I 0 0; 0 I dt·I 0 0; 0 0 I 0 0; 0 0 0 I 0; G 0 0 0 I]. Rows first (M = Φ·P), then
   // columns (P' = M·Φᵀ): block operations instead of two full products (the filter's cost,
   // estimate_bench). The velocity rows take the attitude rows from before their own update (Euler).
+  // Held at rest (EST-29), the attitude's row is the identity: A = I and no bias terms.
   const double c = 0.5 * dt_s * dt_s;
   if (velocity_tracking_) p_.middleRows<2>(12) += g * p_.middleRows<3>(0);
-  p_.middleRows<3>(0) = a * p_.middleRows<3>(0) - dt_s * p_.middleRows<3>(3) - c * p_.middleRows<3>(6);
+  if (gyro_integrated)
+    p_.middleRows<3>(0) = a * p_.middleRows<3>(0) - dt_s * p_.middleRows<3>(3) - c * p_.middleRows<3>(6);
   p_.middleRows<3>(3) += dt_s * p_.middleRows<3>(6);
   if (velocity_tracking_) p_.middleCols<2>(12) += p_.middleCols<3>(0) * g.transpose();
-  p_.middleCols<3>(0) =
-      p_.middleCols<3>(0) * a.transpose() - dt_s * p_.middleCols<3>(3) - c * p_.middleCols<3>(6);
+  if (gyro_integrated)
+    p_.middleCols<3>(0) =
+        p_.middleCols<3>(0) * a.transpose() - dt_s * p_.middleCols<3>(3) - c * p_.middleCols<3>(6);
   p_.middleCols<3>(3) += dt_s * p_.middleCols<3>(6);
+}
+
+void Mekf::update_rest_bias(const Eigen::Vector3d& gyro_mean_rps, double sigma_rps) {
+  // z = ω̄ = b + n (the true rate is zero), H = [0 I 0 …].
+  const Eigen::Vector3d residual = gyro_mean_rps - bias_rps_;
+  const Eigen::Matrix<double, kStates, 3> pht = p_.middleCols<3>(3);
+  const Eigen::Matrix3d s = p_.block<3, 3>(3, 3) + Eigen::Matrix3d::Identity() * (sigma_rps * sigma_rps);
+  Eigen::Matrix<double, kStates, 3> k = pht * s.inverse();
+  hold_bias_rows<3>(k);
+  apply_correction(k * residual);
+  joseph_update<3>(k, pht, s);
+}
+
+void Mekf::undo_rest() {
+  // A steady turn slower than the bias was known reads as a bias: learned, it would be confidently
+  // wrong, and the heading would run off at that rate after the rest. The value from before the rest
+  // is an independent one (uncorrelated with what the rest did to the attitude), walked since.
+  const double walk = config_.gyro_bias_walk_rps_rts;
+  const double elapsed_s = std::max(0.0, 1e-9 * static_cast<double>(last_t_ns_ - rest_entry_ns_));
+  bias_rps_ = rest_entry_bias_rps_;
+  p_.middleRows<3>(3).setZero();
+  p_.middleCols<3>(3).setZero();
+  p_.block<3, 3>(3, 3) = rest_entry_bias_cov_ + Eigen::Matrix3d::Identity() * walk * walk * elapsed_s;
+  // The attitude held while that motion went on: open it by what the reference tests may have missed.
+  const RestDetectorConfig& rc = rest_.config();
+  const Eigen::Matrix3d r = q_.toRotationMatrix();
+  const Eigen::Vector3d var_ned(rc.missed_tilt_rad * rc.missed_tilt_rad,
+                                rc.missed_tilt_rad * rc.missed_tilt_rad,
+                                rc.missed_turn_rad * rc.missed_turn_rad);
+  p_.block<3, 3>(0, 0) += r.transpose() * var_ned.asDiagonal() * r;
 }
 
 template <int M>
@@ -137,6 +189,7 @@ void Mekf::set_accel_correction(const AccelCorrection& correction) {
       (correction.offset_mps2 - config_.accel_correction.offset_mps2).norm() / config_.gravity_mps2 +
       (correction.gain - config_.accel_correction.gain).cwiseAbs().maxCoeff();
   config_.accel_correction = correction;
+  set_rest_norm_tolerance();
   if (initialised_) {
     p_.block<3, 3>(0, 0) += Eigen::Matrix3d::Identity() * shift_rad * shift_rad;
     // The bias states were learned against the old gravity reference: a payload turned through poses
@@ -206,8 +259,25 @@ ImuUpdate Mekf::update_imu(const ImuSample& sample) {
     return ImuUpdate::bad_dt;
   }
 
-  // --- Propagation. δθ̇ = −[ω×]δθ − δb − n_g, δḃ = n_b (body-frame error, q_true = q ⊗ δq).
-  const Eigen::Vector3d omega = gyro - bias_rps_;
+  // --- At rest? (EST-29, rest_detector.hpp.) A motion's first samples were taken as rest: now that
+  // the onset is seen, the attitude turns by them.
+  const double q_angle = config_.gyro_noise_density_rps_rthz * config_.gyro_noise_density_rps_rthz * dt_s;
+  RestStep rest{};
+  if (config_.rest_detection) {
+    const double bias_sigma_rps = std::sqrt(std::max(0.0, p_.diagonal().segment<3>(3).maxCoeff()));
+    rest = rest_.update(gyro, bias_rps_, bias_sigma_rps, accel / config_.gravity_mps2, az_joint_rad_,
+                        el_joint_rad_, dt_s);
+    if (rest.event == RestEvent::left && rest.by_reference_test) undo_rest();
+    if (rest.event == RestEvent::left && rest.skipped_samples > 0) {
+      q_ = (q_ * quat_exp(rest.skipped_rate_sum_rps * dt_s)).normalized();
+      p_.diagonal().head<3>().array() += q_angle * rest.skipped_samples;
+    }
+  }
+  const bool at_rest = rest_.at_rest();
+
+  // --- Propagation. δθ̇ = −[ω×]δθ − δb − n_g, δḃ = n_b (body-frame error, q_true = q ⊗ δq). At rest
+  // the true rate is zero and the attitude is held: δθ̇ = n_rest.
+  const Eigen::Vector3d omega = at_rest ? Eigen::Vector3d::Zero() : Eigen::Vector3d(gyro - bias_rps_);
   const Eigen::Quaterniond dq = quat_exp(omega * dt_s);
   q_ = (q_ * dq).normalized();
   bias_rps_ += drift_rps2_ * dt_s;
@@ -223,11 +293,11 @@ ImuUpdate Mekf::update_imu(const ImuSample& sample) {
     record_velocity(sample.t_mono_ns);
   }
   // δθ' = R(dq)ᵀ·δθ − dt·δb − ½dt²·δḃ, δb' = δb + dt·δḃ, δḃ' = δḃ, δv' = δv + G·δθ: P' = Φ·P·Φᵀ, by blocks.
-  propagate_covariance(dq.toRotationMatrix().transpose(), g_velocity, dt_s);
-  const double q_angle = config_.gyro_noise_density_rps_rthz * config_.gyro_noise_density_rps_rthz * dt_s;
+  propagate_covariance(dq.toRotationMatrix().transpose(), g_velocity, dt_s, !at_rest);
+  const double rest_noise = config_.rest_rate_noise_rps_rthz;
   const double q_bias = config_.gyro_bias_walk_rps_rts * config_.gyro_bias_walk_rps_rts * dt_s;
   const double q_drift = config_.gyro_bias_drift_walk_rps2_rts * config_.gyro_bias_drift_walk_rps2_rts * dt_s;
-  p_.diagonal().head<3>().array() += q_angle;
+  p_.diagonal().head<3>().array() += at_rest ? rest_noise * rest_noise * dt_s : q_angle;
   p_.diagonal().segment<3>(3).array() += q_bias;
   p_.diagonal().segment<3>(6).array() += q_drift;
   // The field direction's offset (EST-25): a slow walk, and a new calibration error once the frame
@@ -276,6 +346,15 @@ ImuUpdate Mekf::update_imu(const ImuSample& sample) {
     turned_rad_.setZero();
     turn_excursion_rad_.setZero();
   }
+
+  // --- At rest, a still span's gyro mean is the bias (EST-29).
+  if (rest.event == RestEvent::entered) {
+    rest_entry_bias_rps_ = bias_rps_;
+    rest_entry_bias_cov_ = p_.block<3, 3>(3, 3);
+    rest_entry_ns_ = sample.t_mono_ns;
+  }
+  if (rest.event == RestEvent::entered || rest.event == RestEvent::still_block)
+    update_rest_bias(rest.gyro_mean_rps, rest.gyro_mean_sigma_rps);
 
   // --- Accelerometer as gravity reference.
   accel_rejected_ = !accel_ok;
@@ -383,6 +462,7 @@ MagUpdate Mekf::update_mag(const MagSample& sample, double el_joint_rad) {
     ++mag_rejected_count_;
     return MagUpdate::field_rejected;  // a servo current or a nearby magnet, not the Earth's field
   }
+  if (config_.rest_detection) rest_.add_mag(m_elev);  // a turn about the vertical ends a rest (EST-29)
   const Eigen::Vector3d m_ned = q_ * m_elev;
   const double horizontal_ut = std::hypot(m_ned.x(), m_ned.y());
   if (horizontal_ut < config_.mag_min_horizontal_ut) {
@@ -595,6 +675,7 @@ AttitudeEstimate Mekf::estimate() const {
   e.accel_disturbance_rad = std::sqrt(std::max(0.0, innovation_power_));
   e.velocity_aided = velocity_tracking_;
   e.velocity_ne_mps = velocity_ne_mps_;
+  e.at_rest = rest_.at_rest();
   e.declination_rad = config_.declination_rad;
   e.inclination_rad = inclination_valid_ && config_.mag_tilt_reference
                           ? inclination_rad_

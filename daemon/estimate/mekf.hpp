@@ -43,6 +43,11 @@
 //   tests/bench/README.md). With the velocity aiding, the gravity reference's floor goes: its adaptive
 //   R then rises as far as the swing asks. The receiver's fix time is its report's arrival less a
 //   configured latency; the estimate is compared at that time through a short history.
+// - At rest (EST-29, rest_detector.hpp): while the IMU stands still its true rate is zero, so the
+//   attitude is held instead of integrating the gyro's noise (a gyro-integrating filter cannot beat
+//   the Riccati bound of its ARW, ≈ ½ of the paper's Kalman on a still payload), and each still
+//   block's gyro mean measures the bias (a ZARU). A rest its reference tests end is undone (it may
+//   have been a slow steady turn, which a bias would then hold).
 // No allocation in the per-sample path (fixed-size Eigen types only).
 #include <array>
 #include <cmath>
@@ -55,6 +60,7 @@
 #include "daemon/estimate/accel_calibration.hpp"
 #include "daemon/estimate/attitude.hpp"
 #include "daemon/estimate/mag_calibration.hpp"
+#include "daemon/estimate/rest_detector.hpp"
 
 namespace pointing::estimate {
 
@@ -159,6 +165,12 @@ struct MekfConfig {
   double lean_accel_mps2 = 0.001;
   int gps_velocity_reinit_after_rejects = 5;
   double gps_velocity_timeout_s = 5.0;  // no fix for this long: the states are parked
+  // Zero-rate model at rest (EST-29, rest_detector.hpp); `[estimate] rest_detection`. While the IMU
+  // stands still its true rate is zero: the attitude is held instead of integrating the gyro's noise,
+  // save a walk of `rest_rate_noise` (⚠ a tenth of the gyro's ARW: chosen, for what a resting payload
+  // may do below the detector's limits), and each still block's gyro mean measures the bias.
+  bool rest_detection = true;
+  double rest_rate_noise_rps_rthz = 0.0005 * std::numbers::pi / 180.0;
 };
 
 enum class VelocityUpdate : std::uint8_t { ok, initialised, disabled, not_initialised, rejected };
@@ -215,7 +227,16 @@ class Mekf final : public AttitudeEstimator {
   // (MekfConfig::gyro_bias_hold_*).
   template <int M>
   void hold_bias_rows(Eigen::Matrix<double, kStates, M>& k) const;
-  void propagate_covariance(const Eigen::Matrix3d& a, const Eigen::Matrix<double, 2, 3>& g, double dt_s);
+  // gyro_integrated false: at rest the attitude was held, so its error takes no bias term.
+  void propagate_covariance(const Eigen::Matrix3d& a, const Eigen::Matrix<double, 2, 3>& g, double dt_s,
+                            bool gyro_integrated);
+  // At rest (EST-29): the gyro's mean over a still span is the bias, with that 1σ per axis.
+  void update_rest_bias(const Eigen::Vector3d& gyro_mean_rps, double sigma_rps);
+  // A rest its reference tests ended (EST-29): perhaps a slow steady motion all along. The bias goes
+  // back to what it was before the rest, and the attitude is reopened by what the rest may have missed.
+  void undo_rest();
+  // The rest detector's view of the accelerometer's |a| tolerance, for the current calibration.
+  void set_rest_norm_tolerance();
   void park_velocity();
   void record_velocity(std::int64_t t_ns);
   Eigen::Vector2d velocity_at(std::int64_t t_ns) const;
@@ -279,6 +300,11 @@ class Mekf final : public AttitudeEstimator {
   std::array<VelocityPoint, 128> velocity_history_{};
   std::size_t velocity_history_next_ = 0;
   std::size_t velocity_history_count_ = 0;
+  RestDetector rest_;
+  // The bias and its covariance when the rest began, and when (undo_rest).
+  Eigen::Vector3d rest_entry_bias_rps_ = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d rest_entry_bias_cov_ = Eigen::Matrix3d::Zero();
+  std::int64_t rest_entry_ns_ = 0;
 };
 
 }  // namespace pointing::estimate

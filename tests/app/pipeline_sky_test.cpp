@@ -141,3 +141,26 @@ TEST_F(PipelineSky, ThePaperEstimatorTakesNoVelocity) {
 
 }  // namespace
 }  // namespace pointing::app
+
+// EST-29: a payload standing still is reported at rest once its 2 s chain is still; the paper's
+// estimator has no zero-rate model.
+namespace pointing::app {
+namespace {
+
+TEST_F(PipelineSky, AStillPayloadIsReportedAtRest) {
+  start(config::Algorithms::ours);
+  for (int i = 0; i < 100; ++i) EXPECT_FALSE(tick().at_rest) << "tick " << i;  // 0.5 s: one block
+  PipelineSnapshot s;
+  for (int i = 0; i < 400; ++i) s = tick();
+  EXPECT_TRUE(s.at_rest);
+}
+
+TEST_F(PipelineSky, ThePaperEstimatorIsNeverAtRest) {
+  start(config::Algorithms::paper);
+  PipelineSnapshot s;
+  for (int i = 0; i < 500; ++i) s = tick();
+  EXPECT_FALSE(s.at_rest);
+}
+
+}  // namespace
+}  // namespace pointing::app

@@ -126,6 +126,20 @@ TEST(LoadConfig, GpsVelocityAidingIsOnByDefaultAndItsLatencyIsChecked) {
   EXPECT_THAT(bad.error(), HasSubstr("gps.fix_latency_s"));
 }
 
+// EST-29: the zero-rate model at rest is on by default and can be turned off.
+TEST(LoadConfig, RestDetectionIsOnByDefaultAndCanBeTurnedOff) {
+  testing::TempFile none("");
+  auto on = load_config(none.path());
+  ASSERT_TRUE(on) << on.error();
+  EXPECT_TRUE(on->estimate.ours.rest_detection);
+  testing::TempFile off_file("[estimate]\nrest_detection = false\n");
+  auto off = load_config(off_file.path());
+  ASSERT_TRUE(off) << off.error();
+  EXPECT_FALSE(off->estimate.ours.rest_detection);
+  testing::TempFile wrong("[estimate]\nrest_detection = 1\n");
+  EXPECT_FALSE(load_config(wrong.path()));
+}
+
 TEST(LoadConfig, TheFieldDirectionTiltReferenceIsOnByDefaultAndCanBeTurnedOff) {
   testing::TempFile none("");
   auto on = load_config(none.path());

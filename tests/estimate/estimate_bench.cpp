@@ -36,6 +36,32 @@ void BM_MekfImuStep(benchmark::State& state) {  // gyro predict + accel update
 }
 BENCHMARK(BM_MekfImuStep);
 
+// EST-29's cost: the same step with the zero-rate model off (the detector's share), and at rest (a still
+// payload: the attitude held, a bias update each 0.5 s block).
+void BM_MekfImuStepWithoutRestModel(benchmark::State& state) {
+  const auto steps = recorded_steps();
+  pointing::estimate::MekfConfig config;
+  config.rest_detection = false;
+  pointing::estimate::Mekf f(config);
+  std::size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(f.update_imu(steps[i % steps.size()].imu));
+    ++i;
+  }
+}
+BENCHMARK(BM_MekfImuStepWithoutRestModel);
+
+void BM_MekfImuStepAtRest(benchmark::State& state) {
+  const auto steps = recorded_steps(pointing::estimate_test::Motion::still);
+  pointing::estimate::Mekf f;
+  std::size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(f.update_imu(steps[i % steps.size()].imu));
+    ++i;
+  }
+}
+BENCHMARK(BM_MekfImuStepAtRest);
+
 void BM_MekfImuStepWithPendulumNotch(benchmark::State& state) {  // the bench's configuration (6.21 m train)
   const auto steps = recorded_steps();
   pointing::estimate::MekfConfig config;

@@ -153,6 +153,7 @@ ElevationComparison compare_elevation(const ComparisonSetup& setup, std::uint64_
   estimate::MekfConfig ours_config;
   ours_config.accel_dlpf_hz = setup.scenario.imu.accel_dlpf_hz;
   ours_config.swing_freq_hz = setup.ours_swing_freq_hz;
+  ours_config.rest_detection = setup.ours_rest_detection;
   // The scenario's chip has no iron (identity is its calibration), and the daemon gives the filter the
   // WMM's inclination: the field's direction is a tilt reference here too (EST-25).
   ours_config.mag_calibration.valid = true;

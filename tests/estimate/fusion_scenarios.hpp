@@ -101,6 +101,8 @@ struct ComparisonSetup {
   // The flight train's pendulum frequency our filter is configured with (MekfConfig::swing_freq_hz;
   // 0 = notch off). CONTROL.md §4's pendulum is 0.2 Hz; a wrong train length is a different value here.
   double ours_swing_freq_hz = 0.2;
+  // Our filter's zero-rate model at rest (MekfConfig::rest_detection, EST-29).
+  bool ours_rest_detection = true;
 };
 
 ElevationComparison compare_elevation(const ComparisonSetup& setup, std::uint64_t seed);

@@ -31,10 +31,10 @@ TEST(Fusion, StaticThirtyDegreesBeatsPaperKalmanByHalf) {
             << " dps\n";
   // Accel-only at DLPF 44 Hz: 2.8 mg per sample → 0.16° (CONTROL.md §5 derived table).
   EXPECT_NEAR(r.accel_only_deg, 0.16, 0.02);
-  // Issue 5 asks for ≤ ½. Over long records this filter sits at ≈ 0.50 (60 s records scatter
-  // 0.44–0.52), so ½ would be a coin toss; asserted here is 0.6, and the shortfall is reported
-  // (daemon/estimate/README.md, EST-2).
-  EXPECT_LE(r.ours_deg, 0.6 * r.paper_kalman_deg);
+  // Issue 5 asks for ≤ ½. A filter that integrates the gyro sits at ≈ 0.50 here (the Riccati bound
+  // on its ARW, daemon/estimate/README.md EST-2); the zero-rate model at rest (EST-29) holds the
+  // attitude while the payload stands still, and the accelerometer then averages: ≈ 0.17.
+  EXPECT_LE(r.ours_deg, 0.5 * r.paper_kalman_deg);
   // The reported σ is an honest confidence figure: within a factor 2 of the actual error.
   EXPECT_LT(r.ours_sigma_tilt_deg, 2.0 * r.ours_deg + 0.005);
   EXPECT_GT(r.ours_sigma_tilt_deg, 0.5 * r.ours_deg);

@@ -259,8 +259,8 @@ ImuUpdate Mekf::update_imu(const ImuSample& sample) {
     return ImuUpdate::bad_dt;
   }
 
-  // --- At rest? (EST-29, rest_detector.hpp.) A motion's first samples were taken as rest: now that
-  // the onset is seen, the attitude turns by them.
+  // --- At rest? (EST-29, rest_detector.hpp.) When a rest ends, one its reference tests ended is undone
+  // (undo_rest), and the last samples held as rest (a motion's first, perhaps) turn the attitude now.
   const double q_angle = config_.gyro_noise_density_rps_rthz * config_.gyro_noise_density_rps_rthz * dt_s;
   RestStep rest{};
   if (config_.rest_detection) {

@@ -39,7 +39,6 @@ void RestDetector::start_block(const Eigen::Vector3d& gyro_rps, const Eigen::Vec
   accel_sq_.setZero();
   az_joint_start_rad_ = az_joint_rad;
   el_joint_start_rad_ = el_joint_rad;
-  block_spoiled_ = false;
   mag_sum_.setZero();
   mag_n_ = 0;
 }
@@ -50,16 +49,20 @@ void RestDetector::add_mag(const Eigen::Vector3d& field_ut) {
   ++mag_n_;
 }
 
-RestStep RestDetector::leave() {
-  const bool was_at_rest = at_rest_;
+RestStep RestDetector::leave(const Eigen::Vector3d& this_sample_rps, int this_sample_in_window) {
+  RestStep step;
+  step.event = at_rest_ ? RestEvent::left : RestEvent::moving;
+  if (at_rest_) {
+    // The samples held as rest before this one (this one the filter integrates itself).
+    step.skipped_rate_sum_rps = onset_sum_ - this_sample_rps;
+    step.skipped_samples = onset_count_ - this_sample_in_window;
+  }
   at_rest_ = false;
   chain_ = 0;
   n_ = 0;
   onset_count_ = 0;
   onset_next_ = 0;
   onset_sum_.setZero();
-  RestStep step;
-  step.event = was_at_rest ? RestEvent::left : RestEvent::moving;
   return step;
 }
 
@@ -120,15 +123,8 @@ RestStep RestDetector::update(const Eigen::Vector3d& gyro_rps, const Eigen::Vect
     const double window_gate =
         cfg_.onset_gate_sigma * sigma * std::sqrt(static_cast<double>(onset_count_));  // on the sum
     if (rate.cwiseAbs().maxCoeff() > cfg_.sample_gate_sigma * sigma ||
-        onset_sum_.cwiseAbs().maxCoeff() > window_gate) {
-      // This sample the filter integrates itself (it is no longer at rest): the ones before it.
-      const Eigen::Vector3d skipped = onset_sum_ - rate;
-      const int skipped_n = onset_count_ - 1;
-      RestStep step = leave();
-      step.skipped_rate_sum_rps = skipped;
-      step.skipped_samples = skipped_n;
-      return step;
-    }
+        onset_sum_.cwiseAbs().maxCoeff() > window_gate)
+      return leave(rate, 1);
   }
   const Eigen::Vector3d dg = gyro_rps - gyro_shift_;
   const Eigen::Vector3d da = accel_g - accel_shift_;

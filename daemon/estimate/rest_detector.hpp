@@ -68,8 +68,8 @@ struct RestStep {
   // left: whether a reference test ended it (a slow steady motion, or chance) rather than an onset, a
   // shock or the joints. Then the rest was perhaps no rest: its bias measurements may hold a turn.
   bool by_reference_test = false;
-  // For `left` by an onset: the bias-corrected rates of the samples before this one that started the
-  // motion, which the filter held as rest (their sum, and how many).
+  // For `left`: the bias-corrected rates of the last samples before this one (up to the onset window's
+  // nine), which the filter held as rest while a motion may have begun (their sum, and how many).
   Eigen::Vector3d skipped_rate_sum_rps = Eigen::Vector3d::Zero();
   int skipped_samples = 0;
 };
@@ -106,7 +106,10 @@ class RestDetector {
   double mean_sigma(double density, double t_s) const;
   void start_block(const Eigen::Vector3d& gyro_rps, const Eigen::Vector3d& accel_g, double az_joint_rad,
                    double el_joint_rad);
-  RestStep leave();
+  // Ends a rest (if any): the step reports the window's samples held as rest, less this one when it is
+  // already in the window.
+  RestStep leave(const Eigen::Vector3d& this_sample_rps = Eigen::Vector3d::Zero(),
+                 int this_sample_in_window = 0);
 
   RestDetectorConfig cfg_;
   double accel_norm_tol_ = 0.02;
@@ -124,7 +127,6 @@ class RestDetector {
   double el_joint_start_rad_ = 0.0;
   Eigen::Vector3d mag_sum_ = Eigen::Vector3d::Zero();
   int mag_n_ = 0;
-  bool block_spoiled_ = false;  // a sample failed a per-sample test
   // The still chain before rest (its sum for the reference), then the rest's reference.
   int chain_ = 0;
   double chain_t_s_ = 0.0;

@@ -18,14 +18,7 @@ double RestDetector::mean_sigma(double density, double t_s) const {
   return density / std::sqrt(2.0 * std::max(t_s, 1e-3));
 }
 
-void RestDetector::reset() {
-  at_rest_ = false;
-  n_ = 0;
-  chain_ = 0;
-  onset_count_ = 0;
-  onset_next_ = 0;
-  onset_sum_.setZero();
-}
+void RestDetector::reset() { leave(); }
 
 void RestDetector::start_block(const Eigen::Vector3d& gyro_rps, const Eigen::Vector3d& accel_g,
                                double az_joint_rad, double el_joint_rad) {

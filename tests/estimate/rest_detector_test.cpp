@@ -220,6 +220,25 @@ TEST(RestDetector, AMotionsOnsetEndsTheRestAndHandsBackItsSamples) {
 
 // --- The MEKF with its zero-rate model.
 
+// Sample i of a payload at attitude q turning at w_body: the IMU sample, and the field every third
+// (~67 Hz), into the filter.
+void feed(estimate::Mekf& f, Imu& imu, const Eigen::Quaterniond& q, const Eigen::Vector3d& w_body, int i) {
+  ImuSample s;
+  s.t_mono_ns = static_cast<std::int64_t>(std::llround(i * kDt * 1e9));
+  const Eigen::Vector3d g = imu.gyro(w_body);
+  const Eigen::Vector3d a = imu.accel_g(q) * kG;
+  s.gyro_rps = {g.x(), g.y(), g.z()};
+  s.accel_mps2 = {a.x(), a.y(), a.z()};
+  s.temp_c = 25.0;
+  f.update_imu(s);
+  if (i % 3 != 0) return;
+  const Eigen::Vector3d m = imu.field_ut(q);
+  MagSample ms;
+  ms.t_mono_ns = s.t_mono_ns;
+  ms.field_ut = {m.x(), m.y(), m.z()};
+  f.update_mag(ms, 0.0);
+}
+
 struct StillRun {
   double tilt_rms_deg = 0.0;
   double heading_rms_deg = 0.0;
@@ -233,9 +252,7 @@ struct StillRun {
 // 2 s about the vertical at 60 s.
 StillRun fly_still(bool rest_detection, bool turn, std::uint64_t seed) {
   Imu imu(seed);
-  std::mt19937_64 mag_rng(seed ^ 0x9e3779b97f4a7c15ULL);
-  std::normal_distribution<double> n01(0.0, 1.0);
-  const Eigen::Vector3d field_ned_ut(28.9, -0.8, 34.5);
+  const Eigen::Vector3d field_ned_ut(28.9, -0.8, 34.5);  // Imu::field_ut's
   estimate::MekfConfig config;
   config.rest_detection = rest_detection;
   config.accel_correction.calibrated = true;  // the chip's offsets are not simulated: it is calibrated
@@ -254,22 +271,7 @@ StillRun fly_still(bool rest_detection, bool turn, std::uint64_t seed) {
                                        : Eigen::Vector3d::Zero();
     if (turning)
       q = (q * Eigen::Quaterniond(Eigen::AngleAxisd(w_body.norm() * kDt, w_body.normalized()))).normalized();
-    ImuSample s;
-    s.t_mono_ns = static_cast<std::int64_t>(std::llround(t * 1e9));
-    const Eigen::Vector3d g = imu.gyro(w_body);
-    const Eigen::Vector3d a = imu.accel_g(q) * kG;
-    s.gyro_rps = {g.x(), g.y(), g.z()};
-    s.accel_mps2 = {a.x(), a.y(), a.z()};
-    s.temp_c = 25.0;
-    f.update_imu(s);
-    if (i % 3 == 0) {
-      const Eigen::Vector3d m =
-          q.conjugate() * field_ned_ut + 0.2 * Eigen::Vector3d(n01(mag_rng), n01(mag_rng), n01(mag_rng));
-      MagSample ms;
-      ms.t_mono_ns = s.t_mono_ns;
-      ms.field_ut = {m.x(), m.y(), m.z()};
-      f.update_mag(ms, 0.0);
-    }
+    feed(f, imu, q, w_body, i);
     const estimate::AttitudeEstimate e = f.estimate();
     if (i == static_cast<int>(20.0 * kRateHz))
       r.bias_error_20s_dps = (e.gyro_bias_rps - imu.bias_rps).cwiseAbs().maxCoeff() / kDeg;
@@ -343,9 +345,7 @@ struct TurnRun {
 
 TurnRun fly_turn(bool rest_detection, std::uint64_t seed) {
   Imu imu(seed);
-  std::mt19937_64 mag_rng(seed ^ 0x5bd1e995ULL);
-  std::normal_distribution<double> n01(0.0, 1.0);
-  const Eigen::Vector3d field_ned_ut(28.9, -0.8, 34.5);
+  const Eigen::Vector3d field_ned_ut(28.9, -0.8, 34.5);  // Imu::field_ut's
   estimate::MekfConfig config;
   config.accel_correction.calibrated = true;
   config.rest_detection = rest_detection;
@@ -362,22 +362,7 @@ TurnRun fly_turn(bool rest_detection, std::uint64_t seed) {
     const double t = i * kDt;
     const Eigen::Vector3d w_body = q.conjugate() * Eigen::Vector3d(0.0, 0.0, turn_rps);
     q = (estimate::rot_z(turn_rps * kDt) * q).normalized();
-    ImuSample s;
-    s.t_mono_ns = static_cast<std::int64_t>(std::llround(t * 1e9));
-    const Eigen::Vector3d g = imu.gyro(w_body);
-    const Eigen::Vector3d a = imu.accel_g(q) * kG;
-    s.gyro_rps = {g.x(), g.y(), g.z()};
-    s.accel_mps2 = {a.x(), a.y(), a.z()};
-    s.temp_c = 25.0;
-    f.update_imu(s);
-    if (i % 3 == 0) {
-      const Eigen::Vector3d m =
-          q.conjugate() * field_ned_ut + 0.2 * Eigen::Vector3d(n01(mag_rng), n01(mag_rng), n01(mag_rng));
-      MagSample ms;
-      ms.t_mono_ns = s.t_mono_ns;
-      ms.field_ut = {m.x(), m.y(), m.z()};
-      f.update_mag(ms, 0.0);
-    }
+    feed(f, imu, q, w_body, i);
     const estimate::AttitudeEstimate e = f.estimate();
     if (e.at_rest && !was_at_rest) ++r.rests;
     was_at_rest = e.at_rest;

@@ -25,40 +25,35 @@ std::vector<ScenarioStep> recorded_steps(
   return steps;
 }
 
-void BM_MekfImuStep(benchmark::State& state) {  // gyro predict + accel update
-  const auto steps = recorded_steps();
-  pointing::estimate::Mekf f;
+// The IMU step over recorded samples, round and round.
+void run_imu_steps(benchmark::State& state, pointing::estimate::Mekf& f,
+                   const std::vector<ScenarioStep>& steps) {
   std::size_t i = 0;
   for (auto _ : state) {
     benchmark::DoNotOptimize(f.update_imu(steps[i % steps.size()].imu));
     ++i;
   }
+}
+
+void BM_MekfImuStep(benchmark::State& state) {  // gyro predict + accel update
+  pointing::estimate::Mekf f;
+  run_imu_steps(state, f, recorded_steps());
 }
 BENCHMARK(BM_MekfImuStep);
 
 // EST-29's cost: the same step with the zero-rate model off (the detector's share), and at rest (a still
 // payload: the attitude held, a bias update each 0.5 s block).
 void BM_MekfImuStepWithoutRestModel(benchmark::State& state) {
-  const auto steps = recorded_steps();
   pointing::estimate::MekfConfig config;
   config.rest_detection = false;
   pointing::estimate::Mekf f(config);
-  std::size_t i = 0;
-  for (auto _ : state) {
-    benchmark::DoNotOptimize(f.update_imu(steps[i % steps.size()].imu));
-    ++i;
-  }
+  run_imu_steps(state, f, recorded_steps());
 }
 BENCHMARK(BM_MekfImuStepWithoutRestModel);
 
 void BM_MekfImuStepAtRest(benchmark::State& state) {
-  const auto steps = recorded_steps(pointing::estimate_test::Motion::still);
   pointing::estimate::Mekf f;
-  std::size_t i = 0;
-  for (auto _ : state) {
-    benchmark::DoNotOptimize(f.update_imu(steps[i % steps.size()].imu));
-    ++i;
-  }
+  run_imu_steps(state, f, recorded_steps(pointing::estimate_test::Motion::still));
 }
 BENCHMARK(BM_MekfImuStepAtRest);
 

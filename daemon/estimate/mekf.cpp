@@ -49,6 +49,7 @@ Mekf::Mekf(const MekfConfig& config) : config_(config), rest_(rest_config(config
   const double sigma_g = config_.accel_noise_density_g_rthz * std::sqrt(kEnbwFactor * config_.accel_dlpf_hz);
   r_accel_noise_ = sigma_g * sigma_g;
   innovation_power_ = r_accel_noise_;
+  fast_unexplained_power_ = r_accel_noise_;
   expected_field_ut_ = calibrated_field_ut(config_.mag_calibration);
   set_rest_norm_tolerance();
 }
@@ -228,6 +229,7 @@ void Mekf::set_accel_correction(const AccelCorrection& correction) {
         Eigen::Matrix3d::Identity() * config_.gyro_bias_drift_sigma_rps2 * config_.gyro_bias_drift_sigma_rps2;
     // The innovation power averaged so far measured the old reference's errors, not sway: start over.
     innovation_power_ = r_accel_noise_;
+    fast_unexplained_power_ = r_accel_noise_;
     accel_updates_ = 0;
   }
 }
@@ -411,9 +413,24 @@ ImuUpdate Mekf::update_imu(const ImuSample& sample) {
         1.0, std::max(dt_s / config_.accel_disturbance_avg_s, 1.0 / static_cast<double>(accel_updates_)));
     innovation_power_ += alpha * (0.5 * residual.squaredNorm() - innovation_power_);
   }
+  // EST-30: a swing can begin inside a fast turn's hold (a spin as the string starts to swing; the
+  // bench's release right after the launch pad's magnetometer turn), which the average above does not
+  // see. So a fast average runs through turns too, of the residual power beyond what the attitude's own
+  // uncertainty explains, sample by sample (the turn's scale error is in that uncertainty, EST-24's
+  // worry: through the bench's launch-pad turn this sat at 0–2 % of the noise). Frozen, the bench's
+  // turbulent 9003 took 0.6° of its string's first lean into the tilt in the 2 s hold after the turn,
+  // at 1/40 000 of the R the swing asked for a second later.
+  const double alpha_fast = std::min(1.0, dt_s / config_.accel_disturbance_attack_s);
+  fast_unexplained_power_ = std::max(
+      0.0, fast_unexplained_power_ +
+               alpha_fast * (0.5 * (residual.squaredNorm() - hph.trace()) - fast_unexplained_power_));
   // Aided (EST-28, below), the excess is weighed 130× more heavily: the 20 s average's own noise (2 %)
-  // must not read as a lean, so only power beyond twice what noise explains counts.
-  const double excess = std::max(0.0, innovation_power_ - (velocity_tracking_ ? 2.0 : 1.1) * expected_power);
+  // must not read as a lean, so only power beyond twice what noise explains counts. The fast average
+  // (±5 % of noise alone over its 1 s) counts only aided: unaided, the notch takes the swing.
+  const double threshold = velocity_tracking_ ? 2.0 : 1.1;
+  const double excess =
+      std::max({0.0, innovation_power_ - threshold * expected_power,
+                velocity_tracking_ ? fast_unexplained_power_ - threshold * r_accel_noise_ : 0.0});
   // With GPS velocity (EST-28) the excess is weighed as the string's slow lean, coloured over the
   // averaging time, not as sway of τ_c = 0.15 s: at 0.15 s the 200 samples a second outvoted the 1 Hz
   // velocity twentyfold in the slow band (the pendulum test: 0.38° with or without the velocity). And

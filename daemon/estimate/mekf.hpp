@@ -111,6 +111,10 @@ struct MekfConfig {
   double accel_disturbance_corr_time_s = 0.15;
   // Averaging time of the innovation power: several pendulum periods (0.2 Hz → 5 s).
   double accel_disturbance_avg_s = 20.0;
+  // … and of its fast companion (EST-30), which sees a swing begin within a second, fast turns
+  // included: ⚠ 1 s, chosen (a fifth of the pendulum's period; 2/α = 400 samples' worth at 200 Hz, so
+  // noise alone stays within ±5 % of its mean and never reaches the aided threshold of twice it).
+  double accel_disturbance_attack_s = 1.0;
   // Floor on the tilt loop's natural frequency ωn = (q_bias / r)^¼: R is capped so the bias states
   // still follow thermal drift. CONTROL.md §5: on turbulent sway a Mahony PI at ωn = 0.1 rad/s did
   // best (0.195° against 0.36° at 0.05 and 0.29° at 0.2 rad/s). On this filter, `pointing-eval
@@ -255,6 +259,8 @@ class Mekf final : public AttitudeEstimator {
   MatP p_ = MatP::Zero();
   double r_accel_noise_ = 0.0;     // per-axis variance of the normalised accelerometer, noise only
   double innovation_power_ = 0.0;  // slow average of |r|²/2
+  // Fast average of (|r|² − tr HPHᵀ)/2, through fast turns too (EST-30).
+  double fast_unexplained_power_ = 0.0;
   std::uint64_t accel_updates_ = 0;
   double expected_field_ut_ = 0.0;
   std::int64_t last_t_ns_ = 0;

@@ -7,6 +7,7 @@
 #include <iostream>
 #include <numbers>
 #include <random>
+#include <span>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -104,19 +105,24 @@ Flight fly(const std::function<Pose(double)>& motion, double duration_s, const e
   return flight;
 }
 
+// The tilt errors from from_s to to_s (clamped to the flight).
+std::span<const double> between(const Flight& flight, double from_s, double to_s) {
+  const std::size_t n = flight.tilt_error_deg.size();
+  const std::size_t first = std::min(n, static_cast<std::size_t>(from_s * kRateHz));
+  const std::size_t last = std::clamp(static_cast<std::size_t>(to_s * kRateHz), first, n);
+  return std::span<const double>(flight.tilt_error_deg).subspan(first, last - first);
+}
+
 double rms_between(const Flight& flight, double from_s, double to_s) {
+  const std::span<const double> e = between(flight, from_s, to_s);
   double sum2 = 0.0;
-  const auto last = std::min(flight.tilt_error_deg.size(), static_cast<std::size_t>(to_s * kRateHz));
-  std::size_t n = 0;
-  for (std::size_t i = static_cast<std::size_t>(from_s * kRateHz); i < last; ++i, ++n)
-    sum2 += flight.tilt_error_deg[i] * flight.tilt_error_deg[i];
-  return std::sqrt(sum2 / static_cast<double>(n));
+  for (const double v : e) sum2 += v * v;
+  return std::sqrt(sum2 / static_cast<double>(e.size()));
 }
 
 double max_between(const Flight& flight, double from_s, double to_s) {
-  const auto first = flight.tilt_error_deg.begin() + static_cast<std::ptrdiff_t>(from_s * kRateHz);
-  const auto last = flight.tilt_error_deg.begin() + static_cast<std::ptrdiff_t>(to_s * kRateHz);
-  return *std::max_element(first, last);
+  const std::span<const double> e = between(flight, from_s, to_s);
+  return *std::max_element(e.begin(), e.end());
 }
 
 struct LeanRun {

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
+#include <string>
 
 #include "tests/config/temp_file.hpp"
 
@@ -126,33 +127,32 @@ TEST(LoadConfig, GpsVelocityAidingIsOnByDefaultAndItsLatencyIsChecked) {
   EXPECT_THAT(bad.error(), HasSubstr("gps.fix_latency_s"));
 }
 
-// EST-29: the zero-rate model at rest is on by default and can be turned off.
-TEST(LoadConfig, RestDetectionIsOnByDefaultAndCanBeTurnedOff) {
+// An [estimate] switch of ours that is on by default: off when set false, refused (by its name)
+// when the value is not a boolean.
+void expect_estimate_switch_on_by_default(const std::string& key, bool estimate::MekfConfig::*member,
+                                          const std::string& wrong_value) {
   testing::TempFile none("");
   auto on = load_config(none.path());
   ASSERT_TRUE(on) << on.error();
-  EXPECT_TRUE(on->estimate.ours.rest_detection);
-  testing::TempFile off_file("[estimate]\nrest_detection = false\n");
+  EXPECT_TRUE(on->estimate.ours.*member) << key;
+  testing::TempFile off_file("[estimate]\n" + key + " = false\n");
   auto off = load_config(off_file.path());
   ASSERT_TRUE(off) << off.error();
-  EXPECT_FALSE(off->estimate.ours.rest_detection);
-  testing::TempFile wrong("[estimate]\nrest_detection = 1\n");
-  EXPECT_FALSE(load_config(wrong.path()));
+  EXPECT_FALSE(off->estimate.ours.*member) << key;
+  testing::TempFile wrong("[estimate]\n" + key + " = " + wrong_value + "\n");
+  auto bad = load_config(wrong.path());
+  ASSERT_FALSE(bad) << key;
+  EXPECT_THAT(bad.error(), HasSubstr("estimate." + key));
+}
+
+// EST-29: the zero-rate model at rest is on by default and can be turned off.
+TEST(LoadConfig, RestDetectionIsOnByDefaultAndCanBeTurnedOff) {
+  expect_estimate_switch_on_by_default("rest_detection", &estimate::MekfConfig::rest_detection, "1");
 }
 
 TEST(LoadConfig, TheFieldDirectionTiltReferenceIsOnByDefaultAndCanBeTurnedOff) {
-  testing::TempFile none("");
-  auto on = load_config(none.path());
-  ASSERT_TRUE(on) << on.error();
-  EXPECT_TRUE(on->estimate.ours.mag_tilt_reference);
-  testing::TempFile off_file("[estimate]\nmagnetic_tilt_reference = false\n");
-  auto off = load_config(off_file.path());
-  ASSERT_TRUE(off) << off.error();
-  EXPECT_FALSE(off->estimate.ours.mag_tilt_reference);
-  testing::TempFile wrong("[estimate]\nmagnetic_tilt_reference = \"yes\"\n");
-  auto bad = load_config(wrong.path());
-  ASSERT_FALSE(bad);
-  EXPECT_THAT(bad.error(), HasSubstr("estimate.magnetic_tilt_reference"));
+  expect_estimate_switch_on_by_default("magnetic_tilt_reference", &estimate::MekfConfig::mag_tilt_reference,
+                                       "\"yes\"");
 }
 
 TEST(LoadConfig, ShippedConfigsAreValid) {

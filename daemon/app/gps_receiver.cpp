@@ -18,28 +18,12 @@ void GpsReceiver::stop() {
   if (source_) source_->stop();
 }
 
-namespace {
-const char* link_state_name(gps::LinkState s) {
-  switch (s) {
-    case gps::LinkState::stopped:
-      return "stopped";
-    case gps::LinkState::connecting:
-      return "connecting";
-    case gps::LinkState::connected:
-      return "connected";
-    case gps::LinkState::backing_off:
-      return "backing_off";
-  }
-  return "unknown";
-}
-}  // namespace
-
 nlohmann::json GpsReceiver::status() const {
   const char* kind = config_.kind == GpsSourceKind::gpsd ? "gpsd" : "serial";
   if (!source_) return {{"source", kind}, {"state", "stopped"}};
   const auto s = source_->status();
   nlohmann::json j = {{"source", kind},
-                      {"state", link_state_name(s.state)},
+                      {"state", drivers::to_string(s.state)},
                       {"connects", s.connects},
                       {"open_failures", s.open_failures},
                       {"disconnects", s.disconnects},

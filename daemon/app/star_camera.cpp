@@ -26,7 +26,7 @@ nlohmann::json StarCamera::status() const {
   const std::string_view last = source_->last_parse_error();
   return {{"transport", transport},
           {"device", config_.device},
-          {"state", starcam::to_string(s.state)},
+          {"state", drivers::to_string(s.state)},
           {"connects", s.connects},
           {"open_failures", s.open_failures},
           {"disconnects", s.disconnects},

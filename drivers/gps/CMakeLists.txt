@@ -7,7 +7,7 @@ add_library(pointing_gps
   serial_gps_source.cpp
   gpsd_client.cpp
   gps_source.cpp)
-target_link_libraries(pointing_gps PUBLIC pointing_options pointing_samples pointing_common
+target_link_libraries(pointing_gps PUBLIC pointing_options pointing_samples pointing_stream_link pointing_common
                                           Boost::boost nlohmann_json::nlohmann_json)
 # GCC 12 at -O2/-O3 reports -Wnull-dereference inside Boost.Asio 1.74's scheduler
 # (scheduler.ipp:325, after inlining; not our code): silence that one warning for the Asio users.

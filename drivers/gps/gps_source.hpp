@@ -9,6 +9,7 @@
 #include <boost/asio/io_context.hpp>
 
 #include "drivers/common/samples.hpp"
+#include "drivers/common/stream_link.hpp"
 #include "drivers/gps/gps_config.hpp"
 #include "drivers/gps/gpsd_tpv.hpp"
 #include "drivers/gps/nmea_parser.hpp"
@@ -18,18 +19,12 @@ namespace pointing::drivers::gps {
 // Called on the io_context thread for every report; keep it short (push to an SPSC queue).
 using GpsFixCallback = std::function<void(const GpsFix&)>;
 
-enum class LinkState : std::uint8_t { stopped = 0, connecting = 1, connected = 2, backing_off = 3 };
+using LinkState = StreamLinkState;
 
-// Status and per-class counters for telemetry. Read on the io_context thread (post to it).
-struct GpsSourceStatus {
-  LinkState state = LinkState::stopped;
-  std::uint64_t connects = 0;          // successful opens / connections
-  std::uint64_t open_failures = 0;     // device missing, connection refused
-  std::uint64_t disconnects = 0;       // read errors or EOF on an open link
-  std::uint64_t silence_timeouts = 0;  // link open but no bytes for silence_timeout
-  std::uint64_t bytes = 0;
+// Status and per-class counters for telemetry: the link's, then the decoder's. Read on the
+// io_context thread (post to it).
+struct GpsSourceStatus : StreamLinkCounters {
   std::uint64_t fixes = 0;
-  int last_error = 0;           // boost::system error value of the last failure
   NmeaFramerCounters framer{};  // serial source only
   NmeaDecodeCounters nmea{};    // serial source only
   GpsdDecodeCounters gpsd{};    // gpsd client only

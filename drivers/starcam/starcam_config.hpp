@@ -3,9 +3,11 @@
 #include <cstdint>
 #include <string>
 
+#include "drivers/common/stream_link.hpp"
+
 namespace pointing::drivers::starcam {
 
-enum class StarcamTransport : std::uint8_t { serial, unix_socket };
+using StarcamTransport = StreamTransport;
 
 struct StarcamLinkConfig {
   StarcamTransport transport = StarcamTransport::serial;

@@ -86,5 +86,19 @@ TEST(StarcamSource, RetriesAMissingSocketThenReads) {
   ::unlink(path.c_str());
 }
 
+// FPTY-1 (tests/fakes/common): the fake's far end never blocks its owner, a bench thread that
+// runs the world: with nobody reading, what the PTY cannot hold is counted as dropped.
+TEST(FakeSerialPty, AWriteNobodyReadsNeverBlocksAndCountsWhatIsDropped) {
+  fake::FakeStarcamPty pty;
+  const std::string megabyte(1 << 20, 'x');
+  const auto t0 = std::chrono::steady_clock::now();
+  EXPECT_FALSE(pty.write(megabyte));
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, 1s);
+  EXPECT_GT(pty.dropped_bytes(), 0u);
+  EXPECT_EQ(pty.written_bytes() + pty.dropped_bytes(), megabyte.size());
+  pty.hang_up();
+  EXPECT_FALSE(pty.write("after the hang-up"));
+}
+
 }  // namespace
 }  // namespace pointing::drivers::starcam

@@ -1,3 +1,3 @@
 # pointing_fake_gps: an NMEA receiver played on a PTY, for the GPS tests and the bench.
-add_library(pointing_fake_gps nmea_emitter.cpp fake_gps_pty.cpp)
-target_link_libraries(pointing_fake_gps PUBLIC pointing_options util)
+add_library(pointing_fake_gps nmea_emitter.cpp)
+target_link_libraries(pointing_fake_gps PUBLIC pointing_options pointing_fake_serial)

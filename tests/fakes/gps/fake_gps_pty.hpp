@@ -6,7 +6,9 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <utility>
 
+#include "tests/fakes/common/fake_serial_pty.hpp"
 #include "tests/fakes/gps/nmea_emitter.hpp"
 
 namespace pointing::fakes::gps {
@@ -20,38 +22,29 @@ struct FakeGpsPtyConfig {
 class FakeGpsPty {
  public:
   // Throws std::system_error when no PTY can be opened (test tool: exceptions at start-up).
-  explicit FakeGpsPty(FakeGpsPtyConfig config = {});
-  ~FakeGpsPty();
-  FakeGpsPty(const FakeGpsPty&) = delete;
-  FakeGpsPty& operator=(const FakeGpsPty&) = delete;
+  explicit FakeGpsPty(FakeGpsPtyConfig config = {})
+      : emitter_(config.emitter), pty_(std::move(config.symlink_path)) {}
 
   // The path a driver opens: the symlink if configured, else the slave ("/dev/pts/N").
-  std::string device_path() const;
-  const std::string& slave_path() const { return slave_path_; }
+  std::string device_path() const { return pty_.device_path(); }
+  const std::string& slave_path() const { return pty_.slave_path(); }
 
   // Write one burst. Never blocks: bytes the PTY cannot take are counted in dropped_bytes().
-  bool emit(const FakeGpsState& state);
+  bool emit(const FakeGpsState& state) { return pty_.write(emitter_.burst(state)); }
   // Write raw bytes (garbage, fragments) the same way.
-  bool write_raw(const std::string& bytes);
+  bool write_raw(const std::string& bytes) { return pty_.write(bytes); }
 
-  void hang_up();
-  void reopen();
-  bool is_open() const { return master_fd_ >= 0; }
+  void hang_up() { pty_.hang_up(); }
+  void reopen() { pty_.reopen(); }
+  bool is_open() const { return pty_.is_open(); }
 
-  std::size_t written_bytes() const { return written_; }
-  std::size_t dropped_bytes() const { return dropped_; }
+  std::size_t written_bytes() const { return pty_.written_bytes(); }
+  std::size_t dropped_bytes() const { return pty_.dropped_bytes(); }
   const NmeaEmitter& emitter() const { return emitter_; }
 
  private:
-  void open_pty();
-
-  FakeGpsPtyConfig config_;
   NmeaEmitter emitter_;
-  int master_fd_ = -1;
-  int slave_fd_ = -1;  // held open so the line discipline survives the driver closing its fd
-  std::string slave_path_;
-  std::size_t written_ = 0;
-  std::size_t dropped_ = 0;
+  FakeSerialPty pty_;
 };
 
 }  // namespace pointing::fakes::gps

@@ -1,3 +1,3 @@
 # pointing_fake_starcam: a star camera's lines, played on a PTY, for the driver tests and the bench.
-add_library(pointing_fake_starcam starcam_lines.cpp fake_starcam_pty.cpp)
-target_link_libraries(pointing_fake_starcam PUBLIC pointing_options util)
+add_library(pointing_fake_starcam starcam_lines.cpp)
+target_link_libraries(pointing_fake_starcam PUBLIC pointing_options pointing_fake_serial)

@@ -3,6 +3,7 @@
 #include <pthread.h>
 #include <signal.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <ctime>
@@ -77,8 +78,6 @@ Result<void, std::string> TelemetryLogger::start() {
   struct sigaction old {};
   if (::sigaction(SIGXFSZ, nullptr, &old) == 0 && old.sa_handler == SIG_DFL) ::signal(SIGXFSZ, SIG_IGN);
 
-  std::error_code ec;
-  std::filesystem::create_directories(config_.dir, ec);  // failure shows up as degraded below
   int err = 0;
   const auto existing = list_log_files(config_.dir, config_.file_prefix, err);
   run_ = existing.empty() ? 0 : existing.back().run + 1;
@@ -268,6 +267,14 @@ void TelemetryLogger::sync_now(std::int64_t now_ns) {
 }
 
 void TelemetryLogger::open_next_file(std::int64_t now_ns) {
+  // The directory may have been removed under a running logger (a tidy-up on the ground, a card
+  // re-formatted): make it again rather than stay degraded until a restart.
+  std::error_code dir_ec;
+  std::filesystem::create_directories(config_.dir, dir_ec);
+  if (dir_ec) {
+    enter_degraded(now_ns, dir_ec.value(), "create directory " + config_.dir);
+    return;
+  }
   int err = 0;
   const auto free = free_space_bytes(config_.dir, err);
   if (!free) {
@@ -363,6 +370,13 @@ void TelemetryLogger::enforce_disk_limits(std::int64_t now_ns) {
   auto files = list_log_files(config_.dir, config_.file_prefix, err);
   if (err != 0) {
     if (fd_ >= 0) enter_degraded(now_ns, err, "list " + config_.dir);
+    return;
+  }
+  if (fd_ >= 0 && std::none_of(files.begin(), files.end(),
+                               [&](const LogFileEntry& f) { return f.run == run_ && f.part == part_; })) {
+    // The open file was deleted: writes would still succeed, into a file nobody can read. Start a
+    // new one (what went into the deleted one since the last check is lost, and counted as such).
+    enter_degraded(now_ns, ENOENT, "log file removed " + path_);
     return;
   }
   std::uint64_t total = 0;

@@ -282,7 +282,7 @@ TEST(TelemetryLogger, ReopenStartsANewFile) {
   EXPECT_EQ(rb.seqs.size(), 20U);
 }
 
-TEST(TelemetryLogger, VanishedDirectoryDegradesThenRecovers) {
+TEST(TelemetryLogger, VanishedDirectoryDegradesThenIsMadeAgain) {
   ScratchDir d;
   const std::string dir = d.path() + "/logs";
   TelemetryLogger logger(small_config(dir));
@@ -291,10 +291,10 @@ TEST(TelemetryLogger, VanishedDirectoryDegradesThenRecovers) {
   std::filesystem::remove_all(dir);
   ASSERT_TRUE(wait_until([&] {
     push_ticks(logger, 0, 1);
-    return logger.stats().degraded;
+    return logger.stats().io_errors > 0;
   }));
   EXPECT_NE(logger.stats().last_error.find("No such file"), std::string::npos) << logger.stats().last_error;
-  std::filesystem::create_directories(dir);
+  // Nobody makes the directory again but the logger itself.
   ASSERT_TRUE(wait_until([&] {
     push_ticks(logger, 0, 1);
     return !logger.stats().degraded;
@@ -306,6 +306,27 @@ TEST(TelemetryLogger, VanishedDirectoryDegradesThenRecovers) {
     return e.code == static_cast<std::uint32_t>(EventCode::log_resumed);
   });
   EXPECT_TRUE(resumed);
+}
+
+TEST(TelemetryLogger, DeletedOpenFileIsNoticedAndANewFileStarted) {
+  ScratchDir d;
+  TelemetryLogger logger(small_config(d.path()));
+  ASSERT_TRUE(logger.start());
+  push_ticks(logger, 0, 10);
+  const std::string first = logger.stats().current_file;
+  ASSERT_FALSE(first.empty());
+  std::filesystem::remove(first);
+  // Writes into the unlinked file would still succeed: only the directory listing shows it gone.
+  ASSERT_TRUE(wait_until([&] {
+    push_ticks(logger, 0, 1);
+    const auto s = logger.stats();
+    return !s.current_file.empty() && s.current_file != first && !s.degraded;
+  }));
+  const auto s = logger.stats();
+  EXPECT_NE(s.last_error.find("log file removed"), std::string::npos) << s.last_error;
+  push_ticks(logger, 100, 10);
+  logger.stop();
+  EXPECT_TRUE(std::filesystem::exists(s.current_file));
 }
 
 // A filesystem that fills up: a 256 KiB tmpfs mounted for the test (we are root in CI), or, where

@@ -4,10 +4,9 @@
 // (tests/bench/README.md, "The fault campaign"). Exit 0 only if every fault passed.
 //
 // usage: pointing-fault-campaign [--out DIR] [--seed N] [--daemon PATH] [--long] [--jobs N]
-//                                [--only NAME[,NAME...]] [--storage]
+//                                [--only NAME[,NAME...]]
 //   --long  full-length GPS outages (5 min without a fix at start, 10 min lost at float)
 //   --jobs  flights at once (default 2); a fault that loads the whole machine flies alone
-//   --storage  add disk_full and log_dir_removed, whose recovery the logger lacks (they fail)
 #include <sched.h>
 #include <unistd.h>
 
@@ -134,8 +133,6 @@ int main(int argc, char** argv) {
         daemon = fs::absolute(value()).string();
       else if (a == "--long")
         catalog_options.long_outages = true;
-      else if (a == "--storage")
-        catalog_options.with_failing_storage = true;
       else if (a == "--jobs")
         jobs = std::max(1, std::stoi(value()));
       else if (a == "--only")

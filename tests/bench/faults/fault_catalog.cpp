@@ -29,8 +29,10 @@ constexpr std::uint8_t kHwOverheating = 1U << 2;
 constexpr std::uint8_t kHwOverload = 1U << 5;
 // The daemon's loop period at the bench's 200 Hz (config/bench.toml).
 constexpr double kLoopPeriodUs = 5000.0;
-// The full disk: a tmpfs this small under the log directory, filled to the last byte.
-constexpr const char* kLogTmpfsOptions = "size=32m,mode=0755";
+// The full disk: a tmpfs under the log directory, filled to the last byte. It must be larger than
+// the logger's free-space floor (64 MiB by default, `[telemetry] free_space_floor_mb`), or the
+// logger, keeping to its floor, would never write there at all and could not be seen to recover.
+constexpr const char* kLogTmpfsOptions = "size=96m,mode=0755";
 
 bool is_error(const Status& now, const std::string& device) {
   return !at(now, "devices." + device + ".error").is_null();
@@ -484,6 +486,7 @@ void add_loop_storage_power(std::vector<FaultSpec>& out) {
        .expected_mode = "the log directory deleted under the logger: the next file cannot be "
                         "made; the logger degrades, re-creates the directory and resumes",
        .status_field = "telemetry.degraded",
+       .telemetry_event = "log_resumed",
        .duration_s = 3.0,
        .inject = [](FlightRig& r) { fs::remove_all(r.logs_dir()); },
        .detected =
@@ -524,12 +527,6 @@ std::vector<FaultSpec> fault_catalog(const CatalogOptions& options) {
   add_gps(out, options);
   add_azimuth(out);
   add_loop_storage_power(out);
-  // The logger does not yet leave its degraded state when space returns or its directory is gone
-  // (docs/FAULTS.md): these two fly only when asked for.
-  if (!options.with_failing_storage) {
-    std::erase_if(out,
-                  [](const FaultSpec& f) { return f.name == "disk_full" || f.name == "log_dir_removed"; });
-  }
   return out;
 }
 

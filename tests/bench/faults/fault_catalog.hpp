@@ -13,8 +13,6 @@ struct CatalogOptions {
   // Full-length GPS outages (5 min without a fix at start, 10 min lost at float) instead of the
   // CI campaign's scaled-down ones.
   bool long_outages = false;
-  // The storage faults whose recovery the logger lacks (disk_full, log_dir_removed).
-  bool with_failing_storage = false;
 };
 
 std::vector<FaultSpec> fault_catalog(const CatalogOptions& options);

@@ -86,7 +86,7 @@ TEST(StarcamSource, RetriesAMissingSocketThenReads) {
   ::unlink(path.c_str());
 }
 
-// FPTY-1 (tests/fakes/common): the fake's far end never blocks its owner, a bench thread that
+// The fake's far end (tests/fakes/common) never blocks its owner, a bench thread that
 // runs the world: with nobody reading, what the PTY cannot hold is counted as dropped.
 TEST(FakeSerialPty, AWriteNobodyReadsNeverBlocksAndCountsWhatIsDropped) {
   fake::FakeStarcamPty pty;

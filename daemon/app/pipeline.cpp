@@ -232,20 +232,7 @@ std::int64_t Pipeline::tick(const TickInfo& info) noexcept {
   refresh_sky();
   const std::int64_t utc_ns = utc_now(info.t_wake_ns);
   drain_commands();
-  if (calibration_) {
-    MagCalibrationPod result;
-    while (calibration_->results.pop(result)) {
-      if (result.valid && !paper_as_coded_) estimator_->set_mag_calibration(from_pod(result));
-      pending_command_.calibration_done = true;  // the spin ends either way
-      mag_cal_requested_ = false;
-    }
-    AccelCorrectionPod accel;
-    while (calibration_->accel_results.pop(accel)) {
-      const estimate::AccelCorrection correction = from_pod(accel);
-      estimator_->set_accel_correction(correction);
-      if (!paper_) thermal_ = correction.thermal;
-    }
-  }
+  drain_calibrations();
   drain_samples(utc_ns - info.t_wake_ns);
   if (bias_capture_active_ && info.t_wake_ns - snap_.start_mono_ns > kBiasCaptureGiveUpNs) {
     bias_capture_active_ = false;  // no still window (or no IMU) in time
@@ -253,6 +240,44 @@ std::int64_t Pipeline::tick(const TickInfo& info) noexcept {
   }
 
   const estimate::AttitudeEstimate est = estimator_->estimate();
+  const TargetNow target = target_now(utc_ns);
+  const control::ControlInputs in = control_inputs(info, est, target);
+  const control::ControlOutputs out = controller_.step(in);
+  after_step(info, out, utc_ns);
+  const std::int64_t latency_ns = send(out);
+  publish_snapshot(est, in, out, target, utc_ns);
+  log_tick(info, out, latency_ns, utc_ns);
+  return latency_ns;
+}
+
+void Pipeline::drain_calibrations() noexcept {
+  if (!calibration_) return;
+  MagCalibrationPod result;
+  while (calibration_->results.pop(result)) {
+    if (result.valid && !paper_as_coded_) estimator_->set_mag_calibration(from_pod(result));
+    pending_command_.calibration_done = true;  // the spin ends either way
+    mag_cal_requested_ = false;
+  }
+  AccelCorrectionPod accel;
+  while (calibration_->accel_results.pop(accel)) {
+    const estimate::AccelCorrection correction = from_pod(accel);
+    estimator_->set_accel_correction(correction);
+    if (!paper_) thermal_ = correction.thermal;
+  }
+}
+
+Pipeline::TargetNow Pipeline::target_now(std::int64_t utc_ns) noexcept {
+  TargetNow t;
+  if (!have_sky_ || !sky_.target_valid) return t;
+  if (auto p = sky_.tracker.propagate(utc_ns)) {
+    t.place = *p;
+    t.ok = true;
+  }
+  return t;
+}
+
+control::ControlInputs Pipeline::control_inputs(const TickInfo& info, const estimate::AttitudeEstimate& est,
+                                                const TargetNow& target) const noexcept {
   control::ControlInputs in;
   in.t_mono_ns = info.t_wake_ns;
   in.attitude.valid =
@@ -267,16 +292,8 @@ std::int64_t Pipeline::tick(const TickInfo& info) noexcept {
   }
   in.az_servo = az_state_;
   in.az_servo_ok = have_az_state_ && info.t_wake_ns - az_state_.t_mono_ns < az_state_stale_after_ns_;
-  sky::ObservedPlace place{};
-  bool target_ok = false;
-  if (have_sky_ && sky_.target_valid) {
-    auto p = sky_.tracker.propagate(utc_ns);
-    if (p) {
-      place = *p;
-      target_ok = true;
-    }
-  }
-  in.target.valid = target_ok;
+  const sky::ObservedPlace& place = target.place;
+  in.target.valid = target.ok;
   in.target.azel = {place.az_deg * kDegToRad, place.el_deg * kDegToRad};
   in.target.sky_rates_rps = {place.az_rate_dps * kDegToRad, place.el_rate_dps * kDegToRad};
   in.command = pending_command_;
@@ -291,10 +308,14 @@ std::int64_t Pipeline::tick(const TickInfo& info) noexcept {
       controller_.calibration() == control::CalibrationKind::gyro_still) {
     in.command.calibration_done = true;
   }
-  gyro_capture_ended_ = false;
   in.command.stow = pending_command_.stow || (have_sky_ && sky_.stow);
   in.command.sensor_fault = hold_requested_;  // an operator hold freezes the joints like a fault hold
-  const control::ControlOutputs out = controller_.step(in);
+  return in;
+}
+
+void Pipeline::after_step(const TickInfo& info, const control::ControlOutputs& out,
+                          std::int64_t utc_ns) noexcept {
+  gyro_capture_ended_ = false;
   // A calibration request waits (bounded) until the mode machine takes it: one sent during the
   // start-up gyro capture or before an attitude exists must not be lost.
   if (pending_command_.calibrate == control::CalibrationKind::none ||
@@ -312,16 +333,41 @@ std::int64_t Pipeline::tick(const TickInfo& info) noexcept {
         telemetry::Severity::info, static_cast<std::int64_t>(out.mode), control::to_string(out.mode)));
   }
   last_mode_ = out.mode;
+}
 
+std::int64_t Pipeline::send(const control::ControlOutputs& out) noexcept {
   control::ControlOutputs sent = out;
   sent.az.t_mono_ns = mono_now_ns();
   sent.el.t_mono_ns = sent.az.t_mono_ns;
   q_.az_commands.push(sent.az);
   q_.el_commands.push(sent.el);
-  const std::int64_t latency_ns = newest_sample_ns_ > 0 ? sent.az.t_mono_ns - newest_sample_ns_ : 0;
+  // From the newest sensor sample this tick used to the command leaving: the loop's latency.
+  return newest_sample_ns_ > 0 ? sent.az.t_mono_ns - newest_sample_ns_ : 0;
+}
 
-  // Status snapshot.
+void Pipeline::publish_snapshot(const estimate::AttitudeEstimate& est, const control::ControlInputs& in,
+                                const control::ControlOutputs& out, const TargetNow& target,
+                                std::int64_t utc_ns) noexcept {
   copy_text(snap_.state, sizeof(snap_.state), control::to_string(out.mode));
+  snapshot_attitude(est, in);
+  copy_text(snap_.target_name, sizeof(snap_.target_name), have_sky_ ? sky_.target_name : "");
+  const sky::ObservedPlace& place = target.place;
+  snap_.target_az_deg = target.ok ? place.az_deg : kNotProduced;
+  snap_.target_el_deg = target.ok ? place.el_deg : kNotProduced;
+  snap_.target_az_rate_dps = target.ok ? place.az_rate_dps : kNotProduced;
+  snap_.target_el_rate_dps = target.ok ? place.el_rate_dps : kNotProduced;
+  snap_.error_deg = (target.ok && in.attitude.valid) ? out.pointing_error_rad * kRadToDeg : kNotProduced;
+  snap_.az_joint_deg = have_az_state_ ? az_state_.joint_rad * kRadToDeg : kNotProduced;
+  snap_.el_joint_deg = out.el_joint_est_rad * kRadToDeg;
+  snap_.az_command_rate_dps = out.az.joint_rate_rps * kRadToDeg;
+  snap_.el_command_deg = out.el.joint_deg;
+  snap_.utc_ns = utc_ns;
+  snap_.bias_capture_active = bias_capture_active_;
+  published_.store(snap_);
+}
+
+void Pipeline::snapshot_attitude(const estimate::AttitudeEstimate& est,
+                                 const control::ControlInputs& in) noexcept {
   // The boresight through the alignment: the estimator's az/el moved by what the model changes.
   const control::AzEl raw_dir = control::azel_of(est.q_elev_to_ned * Eigen::Vector3d::UnitX());
   const control::AzEl aligned_dir = control::azel_of(in.attitude.q_elev_to_ned * Eigen::Vector3d::UnitX());
@@ -358,22 +404,6 @@ std::int64_t Pipeline::tick(const TickInfo& info) noexcept {
   snap_.star_last_residual_arcsec = est.star_camera.applied + est.star_camera.gated > 0
                                         ? est.star_camera.last_residual_rad * kRadToDeg / kArcsecToDeg
                                         : kNotProduced;
-  copy_text(snap_.target_name, sizeof(snap_.target_name), have_sky_ ? sky_.target_name : "");
-  snap_.target_az_deg = target_ok ? place.az_deg : kNotProduced;
-  snap_.target_el_deg = target_ok ? place.el_deg : kNotProduced;
-  snap_.target_az_rate_dps = target_ok ? place.az_rate_dps : kNotProduced;
-  snap_.target_el_rate_dps = target_ok ? place.el_rate_dps : kNotProduced;
-  snap_.error_deg = (target_ok && in.attitude.valid) ? out.pointing_error_rad * kRadToDeg : kNotProduced;
-  snap_.az_joint_deg = have_az_state_ ? az_state_.joint_rad * kRadToDeg : kNotProduced;
-  snap_.el_joint_deg = out.el_joint_est_rad * kRadToDeg;
-  snap_.az_command_rate_dps = out.az.joint_rate_rps * kRadToDeg;
-  snap_.el_command_deg = out.el.joint_deg;
-  snap_.utc_ns = utc_ns;
-  snap_.bias_capture_active = bias_capture_active_;
-  published_.store(snap_);
-
-  log_tick(info, out, latency_ns, utc_ns);
-  return latency_ns;
 }
 
 void Pipeline::log_tick(const TickInfo& info, const control::ControlOutputs& out, std::int64_t latency_ns,

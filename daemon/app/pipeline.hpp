@@ -59,7 +59,24 @@ class Pipeline : public RtStage {
   bool snapshot(PipelineSnapshot& out) const noexcept { return published_.load(out); }
 
  private:
+  // What the sky says the target is now (ok false when there is no sky or no target).
+  struct TargetNow {
+    sky::ObservedPlace place{};
+    bool ok = false;
+  };
+  // One tick, in order: commands, calibrations and samples in; the estimate and the target into the
+  // controller's inputs; the step; its bookkeeping; the servo commands out; the status snapshot.
   void drain_commands() noexcept;
+  void drain_calibrations() noexcept;
+  TargetNow target_now(std::int64_t utc_ns) noexcept;
+  control::ControlInputs control_inputs(const TickInfo& info, const estimate::AttitudeEstimate& est,
+                                        const TargetNow& target) const noexcept;
+  void after_step(const TickInfo& info, const control::ControlOutputs& out, std::int64_t utc_ns) noexcept;
+  std::int64_t send(const control::ControlOutputs& out) noexcept;  // the loop's latency
+  void publish_snapshot(const estimate::AttitudeEstimate& est, const control::ControlInputs& in,
+                        const control::ControlOutputs& out, const TargetNow& target,
+                        std::int64_t utc_ns) noexcept;
+  void snapshot_attitude(const estimate::AttitudeEstimate& est, const control::ControlInputs& in) noexcept;
   void drain_samples(std::int64_t utc_offset_ns) noexcept;
   void drain_star_camera(telemetry::UtcStamp stamp) noexcept;
   void refresh_sky() noexcept;

@@ -2,7 +2,7 @@
 add_library(pointing_app daemon.cpp devices.cpp device_fault_log.cpp device_wiring.cpp i2c_devices.cpp
             mx28_azimuth.cpp pwm_elevation.cpp gps_receiver.cpp health.cpp health_watchdog.cpp pipeline.cpp rt_loop.cpp
             sd_notify.cpp sky_service.cpp calibration_service.cpp
-            accel_calibration_service.cpp alignment_service.cpp state_file.cpp target_request.cpp
+            accel_calibration_service.cpp alignment_service.cpp state_file.cpp state_store.cpp target_request.cpp
             star_camera.cpp star_solution_feed.cpp)
 target_link_libraries(pointing_app PUBLIC pointing_common pointing_samples pointing_config pointing_status
                                           pointing_i2c pointing_servo pointing_gps pointing_starcam pointing_gpio

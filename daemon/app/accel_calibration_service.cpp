@@ -6,25 +6,26 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "daemon/app/state_file.hpp"
 #include "daemon/common/angles.hpp"
 #include "daemon/common/mono_clock.hpp"
 
 namespace pointing::app {
 namespace {
+constexpr const char* kFileName = "accel_calibration.json";
+}  // namespace
+namespace {
 constexpr std::size_t kMaxPoses = 24;  // six-position needs 6; a few repeats and off-axis checks at most
 nlohmann::json vec3(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 }  // namespace
 
-AccelCalibrationService::AccelCalibrationService(std::string state_dir,
-                                                 SpscQueue<AccelCorrectionPod, 4>& results,
+AccelCalibrationService::AccelCalibrationService(StateStore& state, SpscQueue<AccelCorrectionPod, 4>& results,
                                                  const Seqlock<SkySnapshot>& sky)
-    : state_dir_(std::move(state_dir)), results_(results), sky_(sky) {}
+    : state_(state), results_(results), sky_(sky) {}
 
-std::string AccelCalibrationService::path() const { return state_dir_ + "/accel_calibration.json"; }
+std::string AccelCalibrationService::path() const { return state_.path(kFileName); }
 
 std::optional<estimate::AccelCalibration> AccelCalibrationService::load_stored() {
-  const auto text = read_state_file(path());
+  const auto text = state_.read(kFileName);
   if (!text) {
     spdlog::warn(
         "no stored accelerometer calibration at {}: the zero-g offset (up to 80 mg, ~4.6 deg of tilt) "
@@ -137,7 +138,7 @@ nlohmann::json AccelCalibrationService::reset() {
 }
 
 void AccelCalibrationService::store(const estimate::AccelCalibration& c) {
-  if (const std::string err = store_state_file(state_dir_, path(), estimate::serialise(c)); !err.empty()) {
+  if (const std::string err = state_.store(kFileName, estimate::serialise(c)); !err.empty()) {
     spdlog::error("accelerometer calibration: {}", err);
   }
 }

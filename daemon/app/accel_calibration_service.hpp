@@ -17,6 +17,7 @@
 
 #include "daemon/app/accel_cal_pod.hpp"
 #include "daemon/app/sky_snapshot.hpp"
+#include "daemon/app/state_store.hpp"
 #include "daemon/common/seqlock.hpp"
 #include "daemon/common/spsc_queue.hpp"
 #include "daemon/estimate/accel_calibration.hpp"
@@ -29,7 +30,7 @@ inline constexpr double kThermalWarnMarginC = 5.0;
 
 class AccelCalibrationService {
  public:
-  AccelCalibrationService(std::string state_dir, SpscQueue<AccelCorrectionPod, 4>& results,
+  AccelCalibrationService(StateStore& state, SpscQueue<AccelCorrectionPod, 4>& results,
                           const Seqlock<SkySnapshot>& sky);
   // Loads state_dir/accel_calibration.json if present (nullopt: none or unreadable, reason logged).
   std::optional<estimate::AccelCalibration> load_stored();
@@ -50,7 +51,7 @@ class AccelCalibrationService {
   std::string path() const;
   void store(const estimate::AccelCalibration& calibration);
 
-  std::string state_dir_;
+  StateStore& state_;
   SpscQueue<AccelCorrectionPod, 4>& results_;
   const Seqlock<SkySnapshot>& sky_;
   estimate::AccelPoseCapture capture_;

@@ -9,12 +9,12 @@
 #include <cstring>
 #include <stdexcept>
 
-#include "daemon/app/state_file.hpp"
 #include "daemon/common/angles.hpp"
 
 namespace pointing::app {
 namespace {
 
+constexpr const char* kFileName = "pointing_model.json";
 constexpr const char* kFormat = "pointingd pointing model";
 constexpr int kVersion = 1;
 
@@ -79,9 +79,7 @@ StoredAlignment parse_alignment(const std::string& text) {
   return out;
 }
 
-AlignmentService::AlignmentService(std::string state_dir) : state_dir_(std::move(state_dir)) {}
-
-std::string AlignmentService::path() const { return state_dir_ + "/pointing_model.json"; }
+std::string AlignmentService::path() const { return state_.path(kFileName); }
 
 Result<control::PointingFit, std::string> AlignmentService::refit(
     const std::vector<SyncRecord>& records, std::optional<control::ModelTerms> terms) const {
@@ -91,7 +89,7 @@ Result<control::PointingFit, std::string> AlignmentService::refit(
 }
 
 std::optional<control::PointingModel> AlignmentService::load_stored() {
-  const auto text = read_state_file(path());
+  const auto text = state_.read(kFileName);
   if (!text) {
     spdlog::info("no stored pointing model at {}: no sky alignment until a sync (pointingctl sync)", path());
     return std::nullopt;
@@ -133,7 +131,7 @@ std::string AlignmentService::accept(const SyncRecord& record, const control::Po
   fit_ = fit;
   last_result_ = fmt::format("synced on {}: {} sync(s), {} terms", record.name, records_.size(),
                              control::to_string(fit.terms));
-  return store_state_file(state_dir_, path(), serialise());
+  return state_.store(kFileName, serialise());
 }
 
 std::string AlignmentService::clear() {
@@ -141,10 +139,7 @@ std::string AlignmentService::clear() {
   requested_terms_.reset();
   fit_.reset();
   last_result_ = "cleared";
-  if (std::remove(path().c_str()) != 0 && errno != ENOENT) {
-    return "cannot remove " + path() + ": " + std::strerror(errno);
-  }
-  return {};
+  return state_.remove(kFileName);
 }
 
 std::string AlignmentService::serialise() const {

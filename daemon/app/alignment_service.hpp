@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "daemon/app/state_store.hpp"
 #include "daemon/common/result.hpp"
 #include "daemon/control/pointing_model.hpp"
 
@@ -22,7 +23,7 @@ struct SyncRecord {
 
 class AlignmentService {
  public:
-  explicit AlignmentService(std::string state_dir);
+  explicit AlignmentService(StateStore& state) : state_(state) {}
   std::string path() const;  // state_dir/pointing_model.json
 
   // Reads the stored syncs and refits them. nullopt (and a logged reason) when there is none or
@@ -47,7 +48,7 @@ class AlignmentService {
   Result<control::PointingFit, std::string> refit(const std::vector<SyncRecord>& records,
                                                   std::optional<control::ModelTerms> terms) const;
 
-  std::string state_dir_;
+  StateStore& state_;
   std::vector<SyncRecord> records_;
   std::optional<control::ModelTerms> requested_terms_;
   std::optional<control::PointingFit> fit_;

@@ -5,29 +5,34 @@
 
 #include <chrono>
 
-#include "daemon/app/state_file.hpp"
 #include "daemon/common/mono_clock.hpp"
 
 namespace pointing::app {
+namespace {
+constexpr const char* kFileName = "mag_calibration.json";
+}  // namespace
 
-CalibrationService::CalibrationService(boost::asio::io_context& io, std::string state_dir, CalibrationQueues& queues,
-                                       const Seqlock<SkySnapshot>& sky, double timeout_s)
-    : io_(io), state_dir_(std::move(state_dir)), q_(queues), sky_(sky), timeout_s_(timeout_s), timer_(io) {}
+CalibrationService::CalibrationService(boost::asio::io_context& io, StateStore& state,
+                                       CalibrationQueues& queues, const Seqlock<SkySnapshot>& sky,
+                                       double timeout_s)
+    : io_(io), state_(state), q_(queues), sky_(sky), timeout_s_(timeout_s), timer_(io) {}
 
-std::string CalibrationService::path() const { return state_dir_ + "/mag_calibration.json"; }
+std::string CalibrationService::path() const { return state_.path(kFileName); }
 
 std::optional<estimate::MagCalibration> CalibrationService::load_stored() {
-  const auto text = read_state_file(path());
+  const auto text = state_.read(kFileName);
   if (!text) {
-    spdlog::info("no stored magnetometer calibration at {}: heading is uncorrected until one is made "
-                 "(pointingctl calibrate)", path());
+    spdlog::info(
+        "no stored magnetometer calibration at {}: heading is uncorrected until one is made "
+        "(pointingctl calibrate)",
+        path());
     return std::nullopt;
   }
   try {
     auto c = estimate::parse_mag_calibration(*text);
     if (!c.valid) throw std::runtime_error("marked invalid");
-    spdlog::info("magnetometer calibration loaded from {} ({} samples, residual {:.2f} uT)", path(), c.samples,
-                 c.residual_rms_ut);
+    spdlog::info("magnetometer calibration loaded from {} ({} samples, residual {:.2f} uT)", path(),
+                 c.samples, c.residual_rms_ut);
     current_ = c;
     return c;
   } catch (const std::exception& e) {
@@ -78,14 +83,16 @@ void CalibrationService::service() {
     if (fit) {
       finish(fit, "");
     } else {
-      static constexpr const char* kWhy[] = {"too few samples", "degenerate samples (did the azimuth axis turn?)", "not an ellipsoid"};
+      static constexpr const char* kWhy[] = {
+          "too few samples", "degenerate samples (did the azimuth axis turn?)", "not an ellipsoid"};
       finish(std::nullopt, kWhy[static_cast<int>(err)]);
     }
     return;
   }
   if (ns_to_s(mono_now_ns() - started_mono_ns_) > timeout_s_) {
-    finish(std::nullopt, fmt::format("timed out after {:.0f} s with {} of {} azimuth bins covered", timeout_s_,
-                                     collector_.bins_covered(), estimate::MagCalCollector::kBins));
+    finish(std::nullopt,
+           fmt::format("timed out after {:.0f} s with {} of {} azimuth bins covered", timeout_s_,
+                       collector_.bins_covered(), estimate::MagCalCollector::kBins));
   }
 }
 
@@ -95,9 +102,10 @@ void CalibrationService::finish(std::optional<estimate::MagCalibration> result, 
   if (result) {
     pod = to_pod(*result);
     current_ = result;
-    last_result_ = fmt::format("ok: {} samples, residual {:.2f} uT, field {:.1f} uT (WMM {:.1f})", result->samples,
-                               result->residual_rms_ut, result->fitted_field_ut, result->wmm_field_ut);
-    if (const std::string err = store_state_file(state_dir_, path(), estimate::serialise(*result)); !err.empty()) {
+    last_result_ =
+        fmt::format("ok: {} samples, residual {:.2f} uT, field {:.1f} uT (WMM {:.1f})", result->samples,
+                    result->residual_rms_ut, result->fitted_field_ut, result->wmm_field_ut);
+    if (const std::string err = state_.store(kFileName, estimate::serialise(*result)); !err.empty()) {
       spdlog::error("magnetometer calibration: {}", err);
     }
     spdlog::info("magnetometer calibration {}", last_result_);
@@ -116,12 +124,13 @@ nlohmann::json CalibrationService::status() const {
   j["bins_covered"] = collector_.bins_covered();
   j["last_result"] = last_result_.empty() ? nlohmann::json() : nlohmann::json(last_result_);
   if (current_) {
-    j["magnetometer"] = {{"offset_ut", {current_->offset_ut.x(), current_->offset_ut.y(), current_->offset_ut.z()}},
-                         {"samples", current_->samples},
-                         {"residual_rms_ut", current_->residual_rms_ut},
-                         {"fitted_field_ut", current_->fitted_field_ut},
-                         {"wmm_field_ut", current_->wmm_field_ut},
-                         {"created_unix_s", current_->created_unix_s}};
+    j["magnetometer"] = {
+        {"offset_ut", {current_->offset_ut.x(), current_->offset_ut.y(), current_->offset_ut.z()}},
+        {"samples", current_->samples},
+        {"residual_rms_ut", current_->residual_rms_ut},
+        {"fitted_field_ut", current_->fitted_field_ut},
+        {"wmm_field_ut", current_->wmm_field_ut},
+        {"created_unix_s", current_->created_unix_s}};
   } else {
     j["magnetometer"] = nullptr;
   }

@@ -13,6 +13,7 @@
 #include "daemon/app/accel_cal_pod.hpp"
 #include "daemon/app/mag_cal_pod.hpp"
 #include "daemon/app/sky_snapshot.hpp"
+#include "daemon/app/state_store.hpp"
 #include "daemon/common/seqlock.hpp"
 #include "daemon/common/spsc_queue.hpp"
 #include "daemon/estimate/mag_calibration.hpp"
@@ -20,14 +21,14 @@
 namespace pointing::app {
 
 struct CalibrationQueues {
-  SpscQueue<MagCalPoint, 512> points;         // RT → I/O
-  SpscQueue<MagCalibrationPod, 4> results;    // I/O → RT
+  SpscQueue<MagCalPoint, 512> points;              // RT → I/O
+  SpscQueue<MagCalibrationPod, 4> results;         // I/O → RT
   SpscQueue<AccelCorrectionPod, 4> accel_results;  // I/O → RT (AccelCalibrationService)
 };
 
 class CalibrationService {
  public:
-  CalibrationService(boost::asio::io_context& io, std::string state_dir, CalibrationQueues& queues,
+  CalibrationService(boost::asio::io_context& io, StateStore& state, CalibrationQueues& queues,
                      const Seqlock<SkySnapshot>& sky, double timeout_s = 180.0);
   // Loads state_dir/mag_calibration.json if present (nullopt: none or unreadable, reason logged).
   std::optional<estimate::MagCalibration> load_stored();
@@ -43,7 +44,7 @@ class CalibrationService {
   std::string path() const;
 
   boost::asio::io_context& io_;
-  std::string state_dir_;
+  StateStore& state_;
   CalibrationQueues& q_;
   const Seqlock<SkySnapshot>& sky_;
   double timeout_s_;

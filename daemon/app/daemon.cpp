@@ -64,9 +64,10 @@ Daemon::Daemon(config::DaemonConfig config)
       devices_(io_, config_.devices, *queues_),
       star_feed_(sky_, queues_->star_camera),
       calibration_queues_(std::make_unique<CalibrationQueues>()),
-      calibration_(io_, config_.daemon.state_dir, *calibration_queues_, sky_.published()),
-      accel_calibration_(config_.daemon.state_dir, calibration_queues_->accel_results, sky_.published()),
-      alignment_(config_.daemon.state_dir),
+      state_(config_.daemon.state_dir),
+      calibration_(io_, state_, *calibration_queues_, sky_.published()),
+      accel_calibration_(state_, calibration_queues_->accel_results, sky_.published()),
+      alignment_(state_),
       rt_loop_(
           RtLoopSettings{config_.daemon.loop_rate_hz, config_.daemon.rt_priority, config_.daemon.rt_cpu}),
       status_server_(io_, status_settings(config_.daemon)) {
@@ -194,6 +195,7 @@ nlohmann::json Daemon::status_json() {
   j["imu_die_temperature_c"] = accel_calibration_.die_temperature_json();
   j["accel_calibration_service"] = accel_calibration_.status();
   j["alignment"] = alignment_.status();
+  j["state_dir"] = state_.status();
   {
     const auto ts = logger_.stats();
     j["telemetry"] = {{"dir", config_.telemetry.dir},
@@ -329,8 +331,7 @@ nlohmann::json Daemon::sync(const nlohmann::json& request,
   cmd.pointing_model = fit->model;
   auto reply = push(cmd);
   if (const std::string err = alignment_.accept(record, *fit, terms); !err.empty()) {
-    spdlog::error("pointing model: {}", err);
-    reply["warning"] = "model applied but not stored: " + err;
+    reply["warning"] = "model applied but not yet stored (kept and retried; status.state_dir.unsaved): " + err;
   }
   reply["heading_change_deg"] = wrap_pi((place->az_deg - s.boresight_az_deg) * kDegToRad) * kRadToDeg;
   reply["elevation_difference_deg"] = place->el_deg - s.boresight_el_deg;
@@ -345,7 +346,9 @@ nlohmann::json Daemon::sync(const nlohmann::json& request,
 
 nlohmann::json Daemon::clear_alignment(const std::function<nlohmann::json(OperatorCommand)>& push) {
   auto reply = push({OperatorCommandKind::set_pointing_model});  // all terms zero
-  if (const std::string err = alignment_.clear(); !err.empty()) throw std::invalid_argument(err);
+  if (const std::string err = alignment_.clear(); !err.empty()) {
+    reply["warning"] = "model cleared but its file not yet removed (retried; status.state_dir.unsaved): " + err;
+  }
   spdlog::info("pointing model cleared");
   reply["alignment"] = alignment_.status();
   return reply;
@@ -413,6 +416,7 @@ void Daemon::arm_status_line() {
   status_line_timer_.expires_after(std::chrono::seconds(2));
   status_line_timer_.async_wait([this](const boost::system::error_code& ec) {
     if (ec || shutting_down_) return;
+    if (!state_.all_saved()) state_.retry();  // a card that refused a calibration may take it now
     PipelineSnapshot s;
     LoopTiming t;
     std::string line = "STATUS=";

@@ -60,6 +60,7 @@ class Daemon {
   Devices devices_;
   StarSolutionFeed star_feed_;
   std::unique_ptr<CalibrationQueues> calibration_queues_;
+  StateStore state_;  // before the services that keep their files in it
   CalibrationService calibration_;
   AccelCalibrationService accel_calibration_;
   AlignmentService alignment_;

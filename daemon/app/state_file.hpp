@@ -8,8 +8,8 @@ namespace pointing::app {
 
 // The file's text, or nullopt when it cannot be opened.
 std::optional<std::string> read_state_file(const std::string& path);
-// Creates state_dir if needed, writes path + ".tmp", renames it over path. Empty on success, else
-// what failed (naming the file).
+// Creates state_dir if needed, writes and fsyncs path + ".tmp", renames it over path and fsyncs
+// the directory. Empty on success, else what failed (naming the file and the error).
 std::string store_state_file(const std::string& state_dir, const std::string& path, const std::string& text);
 
 }  // namespace pointing::app

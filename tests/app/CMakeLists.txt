@@ -11,7 +11,7 @@ if(TARGET pointing_sensor_models)
                     LIBS pointing_app pointing_sensor_models)
 endif()
 pointing_add_test(NAME pipeline_tests SOURCES pipeline_sky_test.cpp pipeline_star_camera_test.cpp LIBS pointing_app)
-pointing_add_test(NAME alignment_service_tests SOURCES alignment_service_test.cpp LIBS pointing_app)
+pointing_add_test(NAME alignment_service_tests SOURCES alignment_service_test.cpp state_store_test.cpp LIBS pointing_app)
 pointing_add_test(NAME target_request_tests SOURCES target_request_test.cpp ${PROJECT_SOURCE_DIR}/daemon/app/target_args.cpp
                   LIBS pointing_app)
 pointing_add_test(NAME sky_service_tests SOURCES sky_service_test.cpp LIBS pointing_app)

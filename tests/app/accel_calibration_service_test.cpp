@@ -21,6 +21,7 @@ constexpr double kG = sensors::kStandardGravityMps2;
 
 struct Fixture {
   fs::path dir = fs::temp_directory_path() / ("accel-cal-" + std::to_string(::getpid()));
+  StateStore state{dir.string()};
   SpscQueue<AccelCorrectionPod, 4> results;
   Seqlock<SkySnapshot> sky;
   sensors::ImuModelConfig chip;
@@ -54,7 +55,7 @@ struct Fixture {
 
 TEST(AccelCalibrationService, SixPosesThenFitStoresHandsOverAndReloads) {
   Fixture f;
-  AccelCalibrationService s(f.dir.string(), f.results, f.sky);
+  AccelCalibrationService s(f.state, f.results, f.sky);
   EXPECT_FALSE(s.load_stored());  // a fresh payload: nothing stored yet
 
   // Fitting too early is refused, naming what is missing.
@@ -93,7 +94,7 @@ TEST(AccelCalibrationService, SixPosesThenFitStoresHandsOverAndReloads) {
   EXPECT_FALSE(fs::exists(f.dir / "accel_calibration.json.tmp"));
 
   // The next start loads it.
-  AccelCalibrationService next(f.dir.string(), f.results, f.sky);
+  AccelCalibrationService next(f.state, f.results, f.sky);
   const auto loaded = next.load_stored();
   ASSERT_TRUE(loaded);
   EXPECT_NEAR(loaded->correction.offset_mps2.x(), pod.offset_mps2[0], 1e-12);
@@ -106,7 +107,7 @@ TEST(AccelCalibrationService, CorruptStoredFileIsRefusedAndResetDropsPoses) {
   fs::create_directories(f.dir);
   std::ofstream(f.dir / "accel_calibration.json")
       << R"({"format":"pointingd-accel-calibration-1","gain":[1,1]})";
-  AccelCalibrationService s(f.dir.string(), f.results, f.sky);
+  AccelCalibrationService s(f.state, f.results, f.sky);
   EXPECT_FALSE(s.load_stored());
   EXPECT_TRUE(s.status()["accelerometer"].is_null());
   s.capture();
@@ -122,7 +123,7 @@ TEST(AccelCalibrationService, TwoTemperatureSetsFitTheThermalModel) {
   f.chip.accel_offset_tempco_mg_per_c = Eigen::Vector3d(0.4, -0.3, 0.7);
   f.chip.gyro_bias_tempco_dps_per_c = Eigen::Vector3d(0.02, -0.01, 0.03);
   f.imu = std::make_unique<sensors::ImuModel>(f.chip, 7);
-  AccelCalibrationService s(f.dir.string(), f.results, f.sky);
+  AccelCalibrationService s(f.state, f.results, f.sky);
   f.six_poses(s, 25.0);
   f.six_poses(s, -20.0);
   const auto reply = s.fit();
@@ -138,7 +139,7 @@ TEST(AccelCalibrationService, TwoTemperatureSetsFitTheThermalModel) {
   const auto th = s.status()["thermal"];
   EXPECT_TRUE(th["fitted"].get<bool>()) << th.dump();
   EXPECT_NEAR(th["reference_temp_c"].get<double>(), 25.0, 0.01);
-  AccelCalibrationService next(f.dir.string(), f.results, f.sky);
+  AccelCalibrationService next(f.state, f.results, f.sky);
   const auto loaded = next.load_stored();
   ASSERT_TRUE(loaded);
   EXPECT_TRUE(loaded->correction.thermal.fitted);
@@ -147,7 +148,7 @@ TEST(AccelCalibrationService, TwoTemperatureSetsFitTheThermalModel) {
 // Without a thermal model a die far from the calibration's temperature is warned of, once.
 TEST(AccelCalibrationService, FarFromTheCalibrationTemperatureWarnsOnce) {
   Fixture f;
-  AccelCalibrationService s(f.dir.string(), f.results, f.sky);
+  AccelCalibrationService s(f.state, f.results, f.sky);
   f.six_poses(s, 25.0);
   s.fit();
   f.rest(s, {0, 0, -1}, 0.0, 25.0 - 0.9 * kThermalWarnMarginC);

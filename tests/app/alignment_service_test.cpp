@@ -37,7 +37,8 @@ class Alignment : public ::testing::Test {
 };
 
 TEST_F(Alignment, SyncsSurviveARestart) {
-  AlignmentService a(dir_.string());
+  StateStore store(dir_.string());
+  AlignmentService a(store);
   EXPECT_FALSE(a.load_stored());
   for (auto r : {sync_at(100, 10, 3.0, "sun"), sync_at(200, 40, 3.0, "vega")}) {
     auto fit = a.fit_with(r, std::nullopt);
@@ -50,7 +51,8 @@ TEST_F(Alignment, SyncsSurviveARestart) {
   EXPECT_TRUE(a.status()["model"]["rms_residual_deg"].is_number());
   EXPECT_EQ(a.status()["model"]["residuals"][1]["name"], "vega");
 
-  AlignmentService restarted(dir_.string());
+  StateStore restarted_store(dir_.string());
+  AlignmentService restarted(restarted_store);
   auto loaded = restarted.load_stored();
   ASSERT_TRUE(loaded);
   EXPECT_NEAR(loaded->az_offset_rad * kRadToDeg, 3.0, 1e-6);
@@ -60,11 +62,13 @@ TEST_F(Alignment, SyncsSurviveARestart) {
   EXPECT_FALSE(std::filesystem::exists(restarted.path()));
   EXPECT_EQ(restarted.model().az_offset_rad, 0.0);
   EXPECT_TRUE(restarted.status()["model"].is_null());
-  EXPECT_FALSE(AlignmentService(dir_.string()).load_stored());
+  StateStore after_clear(dir_.string());
+  EXPECT_FALSE(AlignmentService(after_clear).load_stored());
 }
 
 TEST_F(Alignment, ARefusedSyncChangesNothing) {
-  AlignmentService a(dir_.string());
+  StateStore store(dir_.string());
+  AlignmentService a(store);
   const auto first = sync_at(100, 20, 1.0, "sun");
   auto fit = a.fit_with(first, std::nullopt);
   ASSERT_TRUE(fit);
@@ -83,7 +87,8 @@ TEST_F(Alignment, ADamagedFileIsRefusedNamingTheCulprit) {
                                  "syncs":[{"q_raw_elev_to_ned_wxyz":[1,0,0,0],"true_az_deg":"north",
                                            "true_el_deg":10}]})"),
             "");
-  AlignmentService a(dir_.string());
+  StateStore store(dir_.string());
+  AlignmentService a(store);
   EXPECT_FALSE(a.load_stored());
   const std::string why = a.status()["last_result"];
   EXPECT_NE(why.find("sync 1"), std::string::npos) << why;

@@ -285,6 +285,9 @@ TEST(Cli, PointingctlAlignmentAndARefusedSync) {
   ASSERT_TRUE(s["alignment"].is_object()) << s.dump();
   EXPECT_EQ(s["alignment"]["syncs"], 0);
   EXPECT_TRUE(s["alignment"]["model"].is_null());
+  // APP-22's state directory beside the loop's state, which stays a string.
+  EXPECT_TRUE(s["state_dir"]["unsaved"].is_array()) << s.dump();
+  EXPECT_TRUE(s["state"].is_string() || s["state"].is_null()) << s.dump();
   auto [crc, cout_text] = run_command(ctl + " sync --clear");
   EXPECT_EQ(crc, 0) << cout_text;
 }

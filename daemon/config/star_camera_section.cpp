@@ -30,7 +30,7 @@ void read_star_camera_section(Section& root, DaemonConfig& c) {
   sc.alignment_sigma_rad = s.number("alignment_sigma_arcsec", 60.0, 0.0, 36000.0) * kArcsecToDeg * kDegToRad;
   sc.gate_sigma = s.number("gate_sigma", sc.gate_sigma, 2.0, 20.0);
   sc.reopen_after = static_cast<int>(s.integer("reopen_after", sc.reopen_after, 2, 100));
-  sc.compass_holdoff_s = s.number("compass_holdoff_s", sc.compass_holdoff_s, 0.0, 3600.0);
+  sc.holdoff_s = s.number("holdoff_s", sc.holdoff_s, 0.0, 3600.0);
   s.finish();
 }
 

@@ -44,7 +44,7 @@ struct AttitudeEstimate {
   bool at_rest = false;  // the IMU stands still: the zero-rate model holds the attitude (the MEKF's)
 };
 
-enum class ImuUpdate : std::uint8_t { ok, initialised, accel_rejected, bad_dt };
+enum class ImuUpdate : std::uint8_t { ok, initialised, accel_rejected, bad_dt, superseded };
 // The step since the previous IMU sample, from the samples' own times (advances last_t_ns); 0 when
 // it is not usable (not increasing, or a gap beyond max_dt_s): both filters then skip the sample.
 inline double sample_step_s(std::int64_t& last_t_ns, std::int64_t t_ns, double max_dt_s) {

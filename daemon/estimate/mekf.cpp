@@ -250,6 +250,9 @@ ImuUpdate Mekf::update_imu(const ImuSample& sample) {
     ++accel_rejected_count_;
     return ImuUpdate::accel_rejected;
   }
+  // The sky holds the tilt as it holds the heading: the accelerometer's offsets and the IMU's
+  // mounting against the boresight are biases its white-noise model cannot carry.
+  if (star_camera_.holds_attitude(sample.t_mono_ns, config_.star_camera)) return ImuUpdate::superseded;
   return update_gravity(accel / accel_norm, dt_s, sample.t_mono_ns);
 }
 
@@ -423,7 +426,7 @@ MagUpdate Mekf::update_mag(const MagSample& sample, double el_joint_rad) {
   // While the star camera's solutions keep coming, the sky's heading supersedes the compass's: the
   // field's anomaly and the gondola's iron are a bias that the magnetometer's white-noise model cannot
   // carry, and its samples would pull the heading off by that bias between two solutions.
-  if (star_camera_.recently_applied(sample.t_mono_ns, config_.star_camera)) return MagUpdate::superseded;
+  if (star_camera_.holds_attitude(sample.t_mono_ns, config_.star_camera)) return MagUpdate::superseded;
   const double innovation_rad = heading_innovation_rad(field, config_.declination_rad);
   if (!heading_valid_) return initialise_heading(field, innovation_rad);
   return update_heading(field, innovation_rad, el_joint_rad);
@@ -518,6 +521,7 @@ StarUpdate Mekf::update_star_camera(const StarAttitude& solution) {
       !(solution.sigma_roll_rad > 0.0)) {
     return StarUpdate::bad_input;
   }
+  star_camera_.seen(solution.t_exposure_mono_ns);
   Eigen::Quaterniond delta;
   if (!star_camera_.increment_since(solution.t_exposure_mono_ns, delta)) {
     star_camera_.too_old();
@@ -531,7 +535,7 @@ StarUpdate Mekf::update_star_camera(const StarAttitude& solution) {
     heading_valid_ = true;
   }
   if (apply(m) == mekf::UpdateResult::applied) {
-    star_camera_.applied(m.residual, solution.t_exposure_mono_ns);
+    star_camera_.applied(m.residual);
     return StarUpdate::applied;
   }
   if (!star_camera_.gated(m.residual, m.r, sc)) return StarUpdate::gated;
@@ -540,7 +544,7 @@ StarUpdate Mekf::update_star_camera(const StarAttitude& solution) {
   mekf::reset_block<kAttitude>(p_, Eigen::Matrix3d::Identity() * m.residual.squaredNorm() + m.r);
   star_camera_.reopened();
   apply(m);
-  star_camera_.applied(m.residual, solution.t_exposure_mono_ns);
+  star_camera_.applied(m.residual);
   return StarUpdate::reopened;
 }
 

@@ -43,9 +43,10 @@ struct StarCameraConfig {
   // consistency_sigma × their combined noise: the filter's attitude is reopened.
   int reopen_after = 3;
   double consistency_sigma = 5.0;
-  // For this long after an applied solution the magnetometer is not used: the sky holds the heading
-  // (and the gyro carries it between solutions far better than a compass with an anomaly does).
-  double compass_holdoff_s = 10.0;
+  // For this long after a solution the magnetometer and the gravity reference rest: the sky holds
+  // the heading and the tilt, and the gyro carries them between solutions far better than a compass
+  // with an anomaly or an accelerometer with a mounting error does.
+  double holdoff_s = 10.0;
 };
 
 enum class StarUpdate : std::uint8_t { applied, gated, reopened, too_old, not_initialised, bad_input };
@@ -82,12 +83,15 @@ class StarCameraReference {
 
   // After the filter applied or gated a solution. gated() is true when the refusals have run long
   // and consistently enough that the filter must reopen its attitude.
-  void applied(const Eigen::Vector3d& residual_rad, std::int64_t t_exposure_ns);
-  // A solution was applied within config.compass_holdoff_s before t_ns.
-  bool recently_applied(std::int64_t t_ns, const StarCameraConfig& config) const {
+  void applied(const Eigen::Vector3d& residual_rad);
+  // The camera holds the attitude: it has been applied at least once, and a solution (applied or
+  // gated) came within config.holdoff_s before t_ns. A gated one counts: the camera is
+  // alive, and a filter the compass pulled away from it is what the reopen rule corrects.
+  bool holds_attitude(std::int64_t t_ns, const StarCameraConfig& config) const {
     return counters_.applied > 0 &&
-           static_cast<double>(t_ns - last_applied_ns_) < config.compass_holdoff_s * 1e9;
+           static_cast<double>(t_ns - last_seen_ns_) < config.holdoff_s * 1e9;
   }
+  void seen(std::int64_t t_exposure_ns) { last_seen_ns_ = std::max(last_seen_ns_, t_exposure_ns); }
   bool gated(const Eigen::Vector3d& residual_rad, const Eigen::Matrix3d& r, const StarCameraConfig& config);
   void reopened() { ++counters_.reopened; }
   void too_old() { ++counters_.too_old; }
@@ -107,7 +111,7 @@ class StarCameraReference {
 
   StarCameraCounters counters_;
   int consecutive_gated_ = 0;
-  std::int64_t last_applied_ns_ = 0;
+  std::int64_t last_seen_ns_ = 0;
   Eigen::Vector3d last_gated_residual_rad_ = Eigen::Vector3d::Zero();
 };
 

@@ -45,6 +45,10 @@ function(pointing_add_test)
   if(POINTING_SANITIZE)
     # Instrumented programs run several times slower (TSan 5 to 15 times); timeouts are for native.
     math(EXPR T_TIMEOUT "${T_TIMEOUT} * 5")
+  elseif(CMAKE_CROSSCOMPILING_EMULATOR)
+    # Under qemu-user every instruction is translated: the estimator's seeded simulations run about
+    # ten times slower than on the build machine.
+    math(EXPR T_TIMEOUT "${T_TIMEOUT} * 10")
   endif()
   set_tests_properties(${T_NAME} PROPERTIES TIMEOUT ${T_TIMEOUT}
     ENVIRONMENT "POINTING_SHARED_DIR=${POINTING_SHARED_DIR};POINTING_SOURCE_DIR=${CMAKE_SOURCE_DIR};POINTING_BIN_DIR=${CMAKE_BINARY_DIR}/bin")

@@ -33,6 +33,7 @@ work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=Release \
   -DCMAKE_TOOLCHAIN_FILE="$here/cmake/aarch64-linux-gnu.cmake" "${launcher[@]}" \
+  -DCMAKE_SKIP_INSTALL_ALL_DEPENDENCY=ON \
   -DCMAKE_CROSSCOMPILING_EMULATOR="qemu-aarch64-static;-L;/" >"$work/configure.log" 2>&1 ||
   { cat "$work/configure.log"; exit 1; }
 targets=(pointingd pointingctl man_pages app_bench)

@@ -3,11 +3,9 @@
 #   1. sets up (scripts/setup.sh), configures and builds build/, and runs every test (ctest);
 #   2. the unit and integration tests under ASan+UBSan and the threaded ones under TSan
 #      (scripts/sanitize.sh; build-asan/, build-tsan/) — POINTING_SKIP_SANITIZE=1 skips it;
-#   3. only with POINTING_ARM64=1: the arm64 cross build, its unit tests under qemu-user, one
-#      pipeline tick emulated beside native, and the arm64 package (scripts/cross-arm64.sh;
-#      build-arm64/). Off by default until its time on a quiet machine is known to fit CI's hour
-#      beside the fault campaign (docs/PLATFORM.md, "CI"); without it set-up skips the arm64
-#      packages too;
+#   3. the arm64 cross build, its unit tests under qemu-user, one pipeline tick emulated beside
+#      native, and the arm64 package (scripts/cross-arm64.sh; build-arm64/) —
+#      POINTING_SKIP_ARM64=1 skips it, and set-up then skips the arm64 packages too;
 #   4. each libFuzzer target for a bounded time (scripts/fuzz.sh; FUZZ_SECONDS, default 20) —
 #      POINTING_SKIP_FUZZ=1 skips it.
 # Any failure stops the run with a non-zero status. docs/PLATFORM.md ("CI") gives each step's
@@ -16,7 +14,6 @@ set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$here"
 step() { echo "test: $1 took $(( $(date +%s) - $2 )) s"; }
-if [ "${POINTING_ARM64:-0}" != 1 ]; then export POINTING_SKIP_ARM64=1; fi
 t=$(date +%s)
 bash scripts/build.sh
 build_dir="${POINTING_BUILD_DIR:-build}"
@@ -27,7 +24,7 @@ if [ "${POINTING_SKIP_SANITIZE:-0}" != 1 ]; then
   bash scripts/sanitize.sh all
   step "sanitizers" "$t"
 fi
-if [ "${POINTING_ARM64:-0}" = 1 ]; then
+if [ "${POINTING_SKIP_ARM64:-0}" != 1 ]; then
   t=$(date +%s)
   bash scripts/cross-arm64.sh
   step "arm64" "$t"

@@ -91,6 +91,29 @@ void fill_disk(const fs::path& filler) {
   ::close(fd);
 }
 
+// The state directory as the kernel leaves a card after an ext4 error (errors=remount-ro): a
+// read-only bind mount over it, which root cannot write through either.
+void mount_read_only(const fs::path& dir) {
+  if (::mount(dir.c_str(), dir.c_str(), nullptr, MS_BIND, nullptr) != 0 ||
+      ::mount(nullptr, dir.c_str(), nullptr, MS_BIND | MS_REMOUNT | MS_RDONLY, nullptr) != 0) {
+    throw std::runtime_error("read-only bind mount on " + dir.string() + ": " + std::strerror(errno) +
+                             " (the state-directory fault needs root)");
+  }
+}
+
+// An operator's sync on where the estimate points now: a heading model of (nearly) zero, so the
+// flight's pointing is unchanged, and a file the state directory must store.
+void sync_where_it_points(FlightRig& r) {
+  const auto reply = r.request(R"({"cmd":"status"})");
+  if (!reply) throw std::runtime_error("no status to sync on");
+  const nlohmann::json s = nlohmann::json::parse(*reply);
+  const nlohmann::json request{{"cmd", "sync"},
+                               {"az_deg", number(s, "attitude.boresight_az_deg")},
+                               {"el_deg", number(s, "attitude.boresight_el_deg")},
+                               {"model", "heading"}};
+  if (!r.request(request.dump())) throw std::runtime_error("the sync went unanswered");
+}
+
 void mount_tmpfs(const fs::path& dir) {
   if (::mount("tmpfs", dir.c_str(), "tmpfs", 0, kLogTmpfsOptions) != 0)
     throw std::runtime_error("mount tmpfs on " + dir.string() + ": " + std::strerror(errno) +
@@ -495,6 +518,27 @@ void add_loop_storage_power(std::vector<FaultSpec>& out) {
                     increased(n, b, "telemetry.files_created");
            },
        .recovered = [](const Status& n, const Status&) { return at(n, "telemetry.degraded") == false; }});
+  out.push_back(
+      {.name = "state_dir_read_only",
+       .group = "storage",
+       .expected_mode = "the state directory turns read-only and an operator's sync must be stored: "
+                        "the model is applied, kept in memory and named unsaved; stored once the "
+                        "directory takes writes again",
+       .status_field = "state_dir.unsaved",
+       .duration_s = 4.0,
+       .inject =
+           [](FlightRig& r) {
+             mount_read_only(r.state_dir());
+             sync_where_it_points(r);
+           },
+       .clear = [](FlightRig& r) { ::umount2(r.state_dir().c_str(), MNT_DETACH); },
+       .teardown = [](FlightRig& r) { ::umount2(r.state_dir().c_str(), MNT_DETACH); },
+       .detected = [](const Status& n, const Status&) { return !at(n, "state_dir.unsaved").empty(); },
+       .recovered =
+           [](const Status& n, const Status&) {
+             return at(n, "state_dir.unsaved").is_array() && at(n, "state_dir.unsaved").empty() &&
+                    number(n, "alignment.syncs") >= 1;
+           }});
   out.push_back(
       {.name = "kill9_restart",
        .group = "power",

@@ -29,6 +29,8 @@ constexpr double kTruthPeriodS = 0.01;
 constexpr double kExitCheckPeriodS = 0.1;
 // A status request that takes longer than this counts as no answer.
 constexpr int kStatusTimeoutMs = 300;
+// A command may store a state file (fsync on the card) before it answers.
+constexpr int kRequestTimeoutMs = 2000;
 
 // The flight-log event codes (daemon/telemetry/records.hpp), named as the journal names them.
 std::string event_name(int code) {
@@ -109,11 +111,14 @@ class StatusPoller {
 
 class Rig final : public FlightRig {
  public:
-  Rig(DeviceHost& host, std::vector<std::string> argv, fs::path dir)
-      : host_(host), argv_(std::move(argv)), dir_(std::move(dir)) {}
+  Rig(DeviceHost& host, std::vector<std::string> argv, fs::path dir, std::string socket)
+      : host_(host), argv_(std::move(argv)), dir_(std::move(dir)), socket_(std::move(socket)) {}
   DeviceHost& host() override { return host_; }
   pid_t daemon_pid() const override { return daemon_ ? daemon_->pid() : -1; }
   const fs::path& dir() const override { return dir_; }
+  std::optional<std::string> request(const std::string& line) const override {
+    return status_request(socket_, line, kRequestTimeoutMs);
+  }
   void start() {
     ++starts_;
     const fs::path log = dir_ / (starts_ == 1 ? "daemon.log" : fmt::format("daemon-{}.log", starts_));
@@ -131,6 +136,7 @@ class Rig final : public FlightRig {
   DeviceHost& host_;
   std::vector<std::string> argv_;
   fs::path dir_;
+  std::string socket_;
   std::unique_ptr<DaemonProcess> daemon_;
   int starts_ = 0;
 };
@@ -226,7 +232,7 @@ FaultResult fly_fault(const FaultSpec& spec, const FlightOptions& o, const Geoma
   for (const std::string& c : o.config_files) argv.insert(argv.end(), {"--config", c});
   argv.insert(argv.end(), {"--socket", sock.string(), "--log-dir", (o.out_dir / "logs").string(),
                            "--state-dir", (o.out_dir / "state").string()});
-  Rig rig(host, argv, o.out_dir);
+  Rig rig(host, argv, o.out_dir, sock.string());
   if (spec.setup) spec.setup(rig);
 
   const std::int64_t t0 = mono_now_ns();

@@ -33,6 +33,8 @@ class FlightRig {
   // as systemd's Restart= would.
   virtual void kill_and_restart() = 0;
   virtual const std::filesystem::path& dir() const = 0;
+  // One request line to the daemon's socket, as pointingctl sends it; its reply, or nullopt.
+  virtual std::optional<std::string> request(const std::string& line) const = 0;
   std::filesystem::path logs_dir() const { return dir() / "logs"; }
   std::filesystem::path state_dir() const { return dir() / "state"; }
 };

@@ -12,7 +12,7 @@ target_compile_definitions(pointing-fault-campaign PRIVATE POINTING_BENCH_SOURCE
 if(POINTING_BUILD_TESTS)
   add_test(NAME bench_fault_campaign
            COMMAND ${CMAKE_COMMAND} -DCAMPAIGN=$<TARGET_FILE:pointing-fault-campaign>
-                   -DOUT=${CMAKE_CURRENT_BINARY_DIR}/campaign -DMIN_FAULTS=20
+                   -DOUT=${CMAKE_CURRENT_BINARY_DIR}/campaign -DMIN_FAULTS=30
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/check_campaign.cmake)
   set_tests_properties(bench_fault_campaign PROPERTIES LABELS heavy RUN_SERIAL TRUE TIMEOUT 1200)
   add_dependencies(pointing-fault-campaign pointingd pointingctl)

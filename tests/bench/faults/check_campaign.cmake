@@ -1,6 +1,6 @@
 # CTest bench_fault_campaign: runs the default fault campaign and checks its last line, the JSON list:
 # at least MIN_FAULTS entries, each with "pass": true. Usage:
-#   cmake -DCAMPAIGN=pointing-fault-campaign -DOUT=DIR -DMIN_FAULTS=20 -P check_campaign.cmake
+#   cmake -DCAMPAIGN=pointing-fault-campaign -DOUT=DIR -DMIN_FAULTS=30 -P check_campaign.cmake
 execute_process(COMMAND ${CAMPAIGN} --out ${OUT} OUTPUT_VARIABLE stdout RESULT_VARIABLE rc)
 message("${stdout}")
 string(STRIP "${stdout}" stdout)

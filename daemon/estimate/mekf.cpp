@@ -535,7 +535,7 @@ StarUpdate Mekf::update_star_camera(const StarAttitude& solution) {
     heading_valid_ = true;
   }
   if (apply(m) == mekf::UpdateResult::applied) {
-    star_camera_.applied(m.residual);
+    star_camera_.applied(m.residual, solution.t_exposure_mono_ns);
     return StarUpdate::applied;
   }
   if (!star_camera_.gated(m.residual, m.r, sc)) return StarUpdate::gated;
@@ -544,7 +544,7 @@ StarUpdate Mekf::update_star_camera(const StarAttitude& solution) {
   mekf::reset_block<kAttitude>(p_, Eigen::Matrix3d::Identity() * m.residual.squaredNorm() + m.r);
   star_camera_.reopened();
   apply(m);
-  star_camera_.applied(m.residual);
+  star_camera_.applied(m.residual, solution.t_exposure_mono_ns);
   return StarUpdate::reopened;
 }
 

@@ -86,8 +86,9 @@ mekf::Measurement<3, mekf::kAttitude> StarCameraReference::measure(const StarAtt
   return m;
 }
 
-void StarCameraReference::applied(const Eigen::Vector3d& residual_rad) {
+void StarCameraReference::applied(const Eigen::Vector3d& residual_rad, std::int64_t t_exposure_ns) {
   ++counters_.applied;
+  last_applied_ns_ = std::max(last_applied_ns_, t_exposure_ns);
   counters_.last_residual_rad = residual_rad.norm();
   counters_.last_gated = false;
   consecutive_gated_ = 0;

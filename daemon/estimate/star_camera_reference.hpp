@@ -83,14 +83,18 @@ class StarCameraReference {
 
   // After the filter applied or gated a solution. gated() is true when the refusals have run long
   // and consistently enough that the filter must reopen its attitude.
-  void applied(const Eigen::Vector3d& residual_rad);
-  // The camera holds the attitude: it has been applied at least once, and a solution (applied or
-  // gated) came within config.holdoff_s before t_ns. A gated one counts: the camera is
-  // alive, and a filter the compass pulled away from it is what the reopen rule corrects.
+  void applied(const Eigen::Vector3d& residual_rad, std::int64_t t_exposure_ns);
+  // The camera holds the attitude: a solution (applied or gated) came within config.holdoff_s
+  // before t_ns, and one was applied within kHoldWithoutApplied x holdoff_s. A gated one counts: the
+  // camera is alive, and a filter the compass pulled away from it is what the reopen rule corrects.
+  // But a camera whose every solution is refused (lost in space each time, never agreeing) gives
+  // the compass and the gravity reference back, rather than leave the gyro alone.
   bool holds_attitude(std::int64_t t_ns, const StarCameraConfig& config) const {
-    return counters_.applied > 0 &&
-           static_cast<double>(t_ns - last_seen_ns_) < config.holdoff_s * 1e9;
+    const double holdoff_ns = config.holdoff_s * 1e9;
+    return counters_.applied > 0 && static_cast<double>(t_ns - last_seen_ns_) < holdoff_ns &&
+           static_cast<double>(t_ns - last_applied_ns_) < kHoldWithoutApplied * holdoff_ns;
   }
+  static constexpr double kHoldWithoutApplied = 3.0;
   void seen(std::int64_t t_exposure_ns) { last_seen_ns_ = std::max(last_seen_ns_, t_exposure_ns); }
   bool gated(const Eigen::Vector3d& residual_rad, const Eigen::Matrix3d& r, const StarCameraConfig& config);
   void reopened() { ++counters_.reopened; }
@@ -112,6 +116,7 @@ class StarCameraReference {
   StarCameraCounters counters_;
   int consecutive_gated_ = 0;
   std::int64_t last_seen_ns_ = 0;
+  std::int64_t last_applied_ns_ = 0;
   Eigen::Vector3d last_gated_residual_rad_ = Eigen::Vector3d::Zero();
 };
 

@@ -232,6 +232,26 @@ TEST(MekfStarCamera, FalseSolutionsAreGatedAndCounted) {
   EXPECT_LT(run.tilt_error_deg, kHeldTiltBoundDeg);
 }
 
+// The sky rests the compass and the gravity reference while solutions come, refused ones too; but a
+// camera that is only ever refused (every solution lost in space) gives them back after three
+// hold-offs, rather than leave the attitude to the gyro alone.
+TEST(StarCameraReference, OnlyRefusedSolutionsGiveTheOtherReferencesBack) {
+  StarCameraReference ref;
+  StarCameraConfig config;
+  config.holdoff_s = 10.0;
+  constexpr std::int64_t kS = 1'000'000'000;
+  EXPECT_FALSE(ref.holds_attitude(0, config)) << "nothing applied yet";
+  ref.seen(kS);
+  ref.applied(Eigen::Vector3d::Zero(), kS);
+  EXPECT_TRUE(ref.holds_attitude(2 * kS, config));
+  for (std::int64_t t = 2; t <= 45; ++t) ref.seen(t * kS);  // refused, one a second
+  EXPECT_TRUE(ref.holds_attitude(30 * kS, config));
+  EXPECT_FALSE(ref.holds_attitude(32 * kS, config)) << "30 s without an applied solution";
+  ref.applied(Eigen::Vector3d::Zero(), 45 * kS);
+  EXPECT_TRUE(ref.holds_attitude(46 * kS, config));
+  EXPECT_FALSE(ref.holds_attitude(56 * kS, config)) << "no solution at all for the hold-off";
+}
+
 TEST(MekfStarCamera, OneFalseSolutionDoesNotMoveTheEstimate) {
   estimate::Mekf f;
   ImuSample imu;

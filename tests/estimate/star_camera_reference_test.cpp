@@ -1,4 +1,4 @@
-// The star camera as a reference (daemon/estimate/README.md, EST-33, EST-34): the residual's sign, the
+// The star camera as a reference (daemon/estimate/README.md, EST-35, EST-36): the residual's sign, the
 // exposure-time alignment through the increment ring, the gate against a lost-in-space mismatch, the
 // reopen after consistent refusals, and, in the filter, the heading bias a wrong declination leaves
 // removed by the camera.

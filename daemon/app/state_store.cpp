@@ -22,34 +22,26 @@ std::string StateStore::apply(const std::string& name, const std::optional<std::
   return {};
 }
 
-void StateStore::failed(const std::string& name, std::optional<std::string> text, const std::string& err) {
+std::string StateStore::commit(const std::string& name, std::optional<std::string> text) {
+  std::string err = apply(name, text);
+  if (err.empty()) {
+    unsaved_.erase(name);
+    return err;
+  }
   ++store_failures_;
   last_error_ = err;
   if (unsaved_.find(name) == unsaved_.end()) {
     spdlog::error("state: {}; kept in memory and retried until the card takes it", err);
   }
   unsaved_[name] = std::move(text);
+  return err;
 }
 
 std::string StateStore::store(const std::string& name, std::string text) {
-  std::string err = apply(name, text);
-  if (err.empty()) {
-    unsaved_.erase(name);
-  } else {
-    failed(name, std::move(text), err);
-  }
-  return err;
+  return commit(name, std::move(text));
 }
 
-std::string StateStore::remove(const std::string& name) {
-  std::string err = apply(name, std::nullopt);
-  if (err.empty()) {
-    unsaved_.erase(name);
-  } else {
-    failed(name, std::nullopt, err);
-  }
-  return err;
-}
+std::string StateStore::remove(const std::string& name) { return commit(name, std::nullopt); }
 
 void StateStore::retry() {
   for (auto it = unsaved_.begin(); it != unsaved_.end();) {

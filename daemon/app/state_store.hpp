@@ -36,7 +36,8 @@ class StateStore {
 
  private:
   std::string apply(const std::string& name, const std::optional<std::string>& text) const;
-  void failed(const std::string& name, std::optional<std::string> text, const std::string& err);
+  // Applies the store (text) or the removal (nullopt) now; on failure keeps it for retry().
+  std::string commit(const std::string& name, std::optional<std::string> text);
 
   std::string dir_;
   std::map<std::string, std::optional<std::string>> unsaved_;  // name → text, or nullopt: remove it

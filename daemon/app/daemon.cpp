@@ -124,6 +124,7 @@ nlohmann::json Daemon::status_json() {
                               {"velocity_aided", s.velocity_aided},
                               {"velocity_north_mps", number_or_null(s.velocity_north_mps)},
                               {"velocity_east_mps", number_or_null(s.velocity_east_mps)},
+                              {"gps_extra_latency_s", s.gps_extra_latency_s},
                               {"at_rest", s.at_rest},
                               {"accel_rejected", s.accel_rejected},
                               {"mag_rejected", s.mag_rejected}}

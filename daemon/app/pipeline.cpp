@@ -396,6 +396,7 @@ void Pipeline::snapshot_attitude(const estimate::AttitudeEstimate& est,
   snap_.velocity_aided = est.velocity_aided;
   snap_.velocity_north_mps = est.velocity_aided ? est.velocity_ne_mps.x() : kNotProduced;
   snap_.velocity_east_mps = est.velocity_aided ? est.velocity_ne_mps.y() : kNotProduced;
+  snap_.gps_extra_latency_s = est.gps_extra_latency_s;
   snap_.at_rest = est.at_rest;
   snap_.star_applied = est.star_camera.applied;
   snap_.star_gated = est.star_camera.gated;

@@ -34,6 +34,7 @@ struct PipelineSnapshot {
   bool velocity_aided = false;
   double velocity_north_mps = kNotProduced;
   double velocity_east_mps = kNotProduced;
+  double gps_extra_latency_s = 0.0;  // the receiver's lag beyond its configured one, as learned
   // The IMU stands still and the zero-rate model holds the attitude
   // (daemon/estimate/README.md).
   bool at_rest = false;

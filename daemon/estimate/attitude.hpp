@@ -36,10 +36,12 @@ struct AttitudeEstimate {
   // the field's direction against; NaN when it uses none.
   double declination_rad = 0.0;
   double inclination_rad = 0.0;
-  // GPS velocity aiding (the MEKF's): whether the receiver's velocity is in use, and the
-  // estimator's horizontal velocity (north, east).
+  // GPS velocity aiding (the MEKF's): whether the receiver's velocity is in use, the estimator's
+  // horizontal velocity (north, east), and how much later than configured the receiver's velocity
+  // was found to be.
   bool velocity_aided = false;
   Eigen::Vector2d velocity_ne_mps = Eigen::Vector2d::Zero();
+  double gps_extra_latency_s = 0.0;
   StarCameraCounters star_camera{};  // the star camera's solutions so far (the MEKF's)
   bool at_rest = false;  // the IMU stands still: the zero-rate model holds the attitude (the MEKF's)
 };

@@ -6,14 +6,16 @@
 // receiver's 1 Hz velocity. An attitude error δθ turns the sensed force, and the velocity drifts by
 // −R̂·[f×]·δθ, so the tilt is observed through the velocity whatever the string does (the
 // accelerometer's gravity reference cannot tell a steadily pushed pendulum's lean from tilt). The
-// receiver's fix time is its report's arrival less a configured latency; the estimate is compared at
-// that time through a short history of the propagated integral.
+// receiver's fix time is its report's arrival less a configured latency and the extra lag learned in
+// flight (gps_latency_estimator.hpp); the estimate is compared at that time through a short history
+// of the propagated integral.
 #include <array>
 #include <cstddef>
 #include <cstdint>
 
 #include <Eigen/Core>
 
+#include "daemon/estimate/gps_latency_estimator.hpp"
 #include "daemon/estimate/measurement.hpp"
 #include "daemon/estimate/mekf_config.hpp"
 
@@ -40,11 +42,19 @@ class GpsVelocityReference {
                                                 const MekfConfig& config) const;
   // After the filter applied or gated a fix. rejected() is true when the rejections have run long
   // enough that the velocity, not the receiver, must be wrong (it ran off because the tilt did).
-  void accepted(std::int64_t t_fix_ns);
+  // Each accepted fix after another one teaches the latency estimator.
+  void accepted(std::int64_t t_fix_ns, const Eigen::Vector2d& measured_ne_mps, const MekfConfig& config);
   bool rejected(const MekfConfig& config);
+
+  // How much later than configured the receiver's velocity is, as learned so far.
+  double extra_latency_s() const { return 1e-9 * static_cast<double>(latency_.extra_lag_ns()); }
 
  private:
   void record(std::int64_t t_ns);
+  // The integral at t, interpolated; false when t is before the history.
+  bool integral_at(std::int64_t t_ns, Eigen::Vector2d& integral_ne_mps) const;
+  void learn_latency(std::int64_t t_fix_ns, const Eigen::Vector2d& measured_ne_mps, const MekfConfig& config);
+  std::int64_t epoch_ns(std::int64_t t_fix_ns) const { return t_fix_ns - latency_.extra_lag_ns(); }
 
   struct Point {
     std::int64_t t_ns = 0;
@@ -52,13 +62,15 @@ class GpsVelocityReference {
   };
   static constexpr std::int64_t kHistoryStepNs = 10'000'000;
   bool tracking_ = false;
-  // The running integral of R̂·f (corrections never touch it), and its history over the last 1.28 s.
+  // The running integral of R̂·f (corrections never touch it), and its history over the last 3.2 s:
+  // the largest candidate lag beyond the configured one (up to 2 s).
   Eigen::Vector2d propagated_ne_mps_ = Eigen::Vector2d::Zero();
-  std::array<Point, 128> history_{};
+  std::array<Point, 320> history_{};
   std::size_t history_next_ = 0;
   std::size_t history_count_ = 0;
   std::int64_t last_fix_ns_ = 0;
   int rejects_ = 0;
+  GpsLatencyEstimator latency_;
 };
 
 }  // namespace pointing::estimate

@@ -509,7 +509,7 @@ VelocityUpdate Mekf::update_gps_velocity(std::int64_t t_fix_mono_ns, double nort
     }
     return VelocityUpdate::rejected;
   }
-  gps_velocity_.accepted(t_fix_mono_ns);
+  gps_velocity_.accepted(t_fix_mono_ns, measured, config_);
   return VelocityUpdate::ok;
 }
 
@@ -572,6 +572,7 @@ AttitudeEstimate Mekf::estimate() const {
   e.accel_disturbance_rad = std::sqrt(std::max(0.0, gravity_.innovation_power()));
   e.velocity_aided = gps_velocity_.tracking();
   e.velocity_ne_mps = velocity_ne_mps_;
+  e.gps_extra_latency_s = gps_velocity_.extra_latency_s();
   e.at_rest = rest_.at_rest();
   e.declination_rad = config_.declination_rad;
   e.inclination_rad = inclination_valid_ && config_.mag_tilt_reference

@@ -15,7 +15,7 @@ pointing_add_test(NAME estimate_tests
           sensor_models_test.cpp accel_calibration_test.cpp mekf_field_direction_test.cpp
           mekf_field_gate_test.cpp rest_detector_test.cpp mekf_state_test.cpp gravity_reference_test.cpp
           pendulum_notch_test.cpp heading_reference_test.cpp field_direction_reference_test.cpp
-          gps_velocity_reference_test.cpp zero_rate_reference_test.cpp thermal_model_test.cpp
+          gps_velocity_reference_test.cpp gps_latency_estimator_test.cpp zero_rate_reference_test.cpp thermal_model_test.cpp
           star_camera_reference_test.cpp
   LIBS pointing_fusion_eval)
 pointing_add_benchmark(NAME estimate_bench SOURCES estimate_bench.cpp LIBS pointing_fusion_eval)

@@ -50,7 +50,7 @@ TEST(GpsVelocityReference, TimesOutAndRestartsAfterRepeatedRejections) {
   EXPECT_TRUE(g.timed_out(1'000'000'001 + static_cast<std::int64_t>(c.gps_velocity_timeout_s * 1e9), c));
   for (int i = 1; i < c.gps_velocity_reinit_after_rejects; ++i) EXPECT_FALSE(g.rejected(c));
   EXPECT_TRUE(g.rejected(c));
-  g.accepted(2'000'000'000);  // an accepted fix starts the count over and moves the timeout
+  g.accepted(2'000'000'000, Eigen::Vector2d::Zero(), c);  // an accepted fix starts the count over and moves the timeout
   EXPECT_FALSE(g.rejected(c));
   EXPECT_FALSE(g.timed_out(2'000'000'000 + static_cast<std::int64_t>(c.gps_velocity_timeout_s * 1e9), c));
   g.park();

@@ -3,10 +3,10 @@
 // GPS later than it was told.
 // Each mismatch alone must leave the filter stable and worsen no figure by more than 25 % of the
 // matched world's on a typical seed. Each figure checked is the mean over three fresh seeds, and that
-// mean scatters: over 200 draws of three seeds the noise and short-train cases had medians of
-// 0.97-1.05 and largest means of 1.28 and 1.36. A three-seed mean is therefore held to 1.45, which
-// those draws never reached. Of the cases below that do not meet the requirement, the GPS latency
-// and the float noise exceed it by far (2-7x); the long train, whose means sit near 1.3, does not.
+// mean scatters: over 200 draws of three seeds the noise, short-train and GPS latency cases had
+// medians of 0.97-1.12 and largest means of 1.28-1.43. A three-seed mean is therefore held to 1.45,
+// which those draws never reached. Of the cases below that do not meet the requirement, the float
+// noise exceeds it by far (3-6x); the long train (median 1.10) passes on most draws but not on all.
 // `pointing-eval robustness` prints the same table for one seed.
 //
 // The DISABLED_ tests state the part of the requirement the estimator does not meet yet (measured
@@ -92,16 +92,16 @@ TEST(WorldEstimatorRobustness, TurbulentWithTheTrainThirtyPercentShorter) {
   expect_within_bound("turbulent", "robustness turbulent train short", m);
 }
 
-// Borderline: single seeds worsen by 1.16–1.51×, three-seed means near the bound (the sway model is
-// tuned to the 6.21 m train; a 8.1 m train swings 12 % slower).
+// Borderline: over 200 draws the three-seed mean's median was 1.10, but 7 draws exceeded 1.45 (the
+// sway model is tuned to the 6.21 m train; a 8.1 m train swings 12 % slower).
 TEST(WorldEstimatorRobustness, DISABLED_TurbulentWithTheTrainThirtyPercentLonger) {
   WorldMismatch m = with_gps();
   m.train_length_factor = 1.3;
   expect_within_bound("turbulent", "robustness turbulent train long", m);
 }
 
-// Not met yet: each fix's velocity is compared with the INS velocity half a second after its epoch.
-TEST(WorldEstimatorRobustness, DISABLED_TurbulentWithAGpsLatencyOfHalfASecondItWasNotToldOf) {
+// The receiver's lag is learned in flight (daemon/estimate/gps_latency_estimator.hpp).
+TEST(WorldEstimatorRobustness, TurbulentWithAGpsLatencyOfHalfASecondItWasNotToldOf) {
   WorldMismatch m = with_gps();
   m.gps_latency_s = 0.5;
   expect_within_bound("turbulent", "robustness turbulent gps latency", m);

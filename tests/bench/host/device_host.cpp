@@ -221,9 +221,8 @@ void DeviceHost::feed_star_camera(const World& world) {
   if (!star_camera_) return;
   const Truth& tr = world.truth();
   if (star_camera_->exposure_due(tr.utc_ns)) {
-    star_pending_.push_back(star_camera_->expose(tr.utc_ns, tr.r_elev_to_ned,
-                                                 world.inputs().rate_elev_rps.norm(), tr.lat_deg, tr.lon_deg,
-                                                 tr.height_m));
+    star_pending_.push_back(star_camera_->expose(tr.utc_ns, tr.r_elev_to_ned, world.inputs().rate_elev_rps,
+                                                 tr.lat_deg, tr.lon_deg, tr.height_m));
   }
   while (!star_pending_.empty() && tr.utc_ns >= star_pending_.front().due_utc_ns) {
     const StarCameraReport& r = star_pending_.front();

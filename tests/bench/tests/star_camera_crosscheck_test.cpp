@@ -36,7 +36,7 @@ TEST(StarCameraCrosscheck, DaemonRecoversTheWorldsBoresightAttitude) {
          {std::tuple{60.0, 55.0, 0.0}, {200.0, 20.0, 7.0}, {330.0, 75.0, -40.0}}) {
       StarCameraModel camera(p, 1);
       const Eigen::Matrix3d truth = boresight_frame(az, el, roll);
-      const StarCameraReport r = camera.expose(utc, truth, 0.0, lat, lon, height_m);
+      const StarCameraReport r = camera.expose(utc, truth, Eigen::Vector3d::Zero(), lat, lon, height_m);
       ASSERT_TRUE(r.solved) << r.reason;
       drivers::starcam::StarcamReport report;
       report.solved = true;
@@ -68,10 +68,29 @@ TEST(StarCameraModel, NoSolutionInDaylightOrWhenSmeared) {
   const double lat = 13.11277, lon = 77.8113;
   StarCameraModel camera(p, 2);
   const Eigen::Matrix3d up = boresight_frame(0.0, 60.0, 0.0);
-  EXPECT_EQ(camera.expose(utc_ns(2026, 6, 18, 6, 30, 0), up, 0.0, lat, lon, 30'000.0).reason, "daylight");
-  EXPECT_EQ(camera.expose(utc_ns(2026, 6, 18, 18, 30, 0), up, 1.0 * kDegToRad, lat, lon, 30'000.0).reason,
+  const std::int64_t day = utc_ns(2026, 6, 18, 6, 30, 0), night = utc_ns(2026, 6, 18, 18, 30, 0);
+  const Eigen::Vector3d still = Eigen::Vector3d::Zero();
+  EXPECT_EQ(camera.expose(day, up, still, lat, lon, 30'000.0).reason, "daylight");
+  const Eigen::Vector3d across(0.0, 0.6 * kDegToRad, 0.0), slow_across(0.0, 0.1 * kDegToRad, 0.0);
+  EXPECT_EQ(camera.expose(night, up, across, lat, lon, 30'000.0).reason, "smear");
+  EXPECT_TRUE(camera.expose(night, up, slow_across, lat, lon, 30'000.0).solved);
+}
+
+TEST(StarCameraModel, ARollSmearsOnlyTheFieldsEdge) {
+  // About the boresight a star 5° out (a 10° field) moves at sin 5° of the roll rate: 5 °/s of roll
+  // streaks it at 0.44 °/s, inside the 0.5 °/s limit; 6 °/s does not.
+  StarCameraParams p;
+  const double lat = 13.11277, lon = 77.8113;
+  StarCameraModel camera(p, 3);
+  const Eigen::Matrix3d up = boresight_frame(0.0, 60.0, 0.0);
+  const std::int64_t night = utc_ns(2026, 6, 18, 18, 30, 0);
+  EXPECT_NEAR(StarCameraModel::image_rate_rps(Eigen::Vector3d(1.0, 0.0, 0.0), 10.0),
+              std::sin(5.0 * kDegToRad), 1e-12);
+  EXPECT_NEAR(StarCameraModel::image_rate_rps(Eigen::Vector3d(0.0, 0.3, 0.4), 10.0), 0.5, 1e-12);
+  EXPECT_TRUE(
+      camera.expose(night, up, Eigen::Vector3d(5.0 * kDegToRad, 0.0, 0.0), lat, lon, 30'000.0).solved);
+  EXPECT_EQ(camera.expose(night, up, Eigen::Vector3d(6.0 * kDegToRad, 0.0, 0.0), lat, lon, 30'000.0).reason,
             "smear");
-  EXPECT_TRUE(camera.expose(utc_ns(2026, 6, 18, 18, 30, 0), up, 0.1 * kDegToRad, lat, lon, 30'000.0).solved);
 }
 
 }  // namespace

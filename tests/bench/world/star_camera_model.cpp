@@ -45,8 +45,14 @@ bool StarCameraModel::exposure_due(std::int64_t utc_ns) const {
   return params_.enabled && (next_exposure_utc_ns_ < 0 || utc_ns >= next_exposure_utc_ns_);
 }
 
+double StarCameraModel::image_rate_rps(const Eigen::Vector3d& rate_rps, double field_deg) {
+  return std::hypot(rate_rps.y(), rate_rps.z()) +
+         std::abs(rate_rps.x()) * std::sin(0.5 * field_deg * kDegToRad);
+}
+
 StarCameraReport StarCameraModel::expose(std::int64_t utc_ns, const Eigen::Matrix3d& r_boresight_to_ned,
-                                         double rate_rps, double lat_deg, double lon_deg, double height_m) {
+                                         const Eigen::Vector3d& rate_rps, double lat_deg, double lon_deg,
+                                         double height_m) {
   const auto period_ns = static_cast<std::int64_t>(std::llround(1e9 / params_.rate_hz));
   next_exposure_utc_ns_ = (next_exposure_utc_ns_ < 0 ? utc_ns : next_exposure_utc_ns_) + period_ns;
   ++counts_.exposures;
@@ -59,7 +65,7 @@ StarCameraReport StarCameraModel::expose(std::int64_t utc_ns, const Eigen::Matri
     ++counts_.daylight;
     return r;
   }
-  if (rate_rps * kRadToDeg > params_.max_rate_dps) {
+  if (image_rate_rps(rate_rps, params_.field_deg) * kRadToDeg > params_.max_rate_dps) {
     r.reason = "smear";
     ++counts_.smear;
     return r;

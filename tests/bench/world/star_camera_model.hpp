@@ -35,9 +35,13 @@ class StarCameraModel {
   // Whether an exposure falls at this instant (the world's UTC): one every 1/rate_hz.
   bool exposure_due(std::int64_t utc_ns) const;
   // The exposure at utc_ns of a camera whose boresight frame (+x the optical axis) is r_boresight_to_ned,
-  // turning at rate_rps, at a geodetic place.
-  StarCameraReport expose(std::int64_t utc_ns, const Eigen::Matrix3d& r_boresight_to_ned, double rate_rps,
-                          double lat_deg, double lon_deg, double height_m);
+  // turning at rate_rps (inertial, in that frame), at a geodetic place.
+  StarCameraReport expose(std::int64_t utc_ns, const Eigen::Matrix3d& r_boresight_to_ned,
+                          const Eigen::Vector3d& rate_rps, double lat_deg, double lon_deg, double height_m);
+  // How fast the fastest star in the field moves across the sky during the exposure: a turn across
+  // the boresight moves every star at its rate, a roll about it moves a star at the field's edge
+  // by the rate times the sine of the half field.
+  static double image_rate_rps(const Eigen::Vector3d& rate_rps, double field_deg);
   const StarCameraCounts& counts() const { return counts_; }
 
  private:

@@ -68,7 +68,8 @@ struct StarCameraParams {
   double noise_arcsec = 30.0;             // 1σ per axis across the boresight
   double roll_noise_factor = 6.0;         // the roll's 1σ in units of noise_arcsec (a 10° field)
   double latency_s = 0.5;                 // exposure to the solution's line on the wire
-  double max_rate_dps = 0.5;              // a faster turn during the exposure smears it: no solution
+  double max_rate_dps = 0.5;              // stars moving faster during the exposure smear: no solution
+  double field_deg = 10.0;                // the field of view (StarSense: 10°)
   double false_solution_fraction = 0.01;  // confident, wrong solutions (lost-in-space mismatches)
   double sun_limit_deg = -12.0;           // the Sun above this at the payload: daylight, no solution
   // The camera's true frame against the boresight, beyond what the payload team surveyed (°).

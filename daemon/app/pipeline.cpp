@@ -136,18 +136,12 @@ void Pipeline::drain_star_camera(telemetry::UtcStamp stamp) noexcept {
   estimate::StarAttitude solution;
   while (q_.star_camera.pop(solution)) {
     if (paper_) continue;
-    const estimate::StarCameraCounters before = estimator_->estimate().star_camera;
-    estimator_->aid_star_camera(solution);
+    const estimate::StarUpdate update = estimator_->aid_star_camera(solution);
     if (!logger_) continue;
-    const estimate::StarCameraCounters c = estimator_->estimate().star_camera;
-    const char* outcome = c.reopened != before.reopened ? "reopened"
-                          : c.too_old != before.too_old ? "too_old"
-                          : c.gated != before.gated     ? "gated"
-                          : c.applied != before.applied ? "applied"
-                                                        : "not_used";
+    const double residual_rad = estimator_->estimate().star_camera.last_residual_rad;
     logger_->log(telemetry::make_event_record(
         solution.t_exposure_mono_ns, stamp, telemetry::EventCode::star_solution, telemetry::Severity::info,
-        std::llround(c.last_residual_rad * kRadToDeg / kArcsecToDeg * 1e3), outcome));
+        std::llround(residual_rad * kRadToDeg / kArcsecToDeg * 1e3), estimate::to_string(update)));
   }
 }
 

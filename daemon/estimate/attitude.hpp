@@ -95,7 +95,7 @@ class AttitudeEstimator {
   virtual void aid_gps_velocity(std::int64_t /*t_fix_mono_ns*/, double /*north_mps*/, double /*east_mps*/) {}
   // A star camera's attitude solution at its exposure time, for an estimator that takes an absolute
   // attitude; the paper's ignores it.
-  virtual void aid_star_camera(const StarAttitude& /*solution*/) {}
+  virtual StarUpdate aid_star_camera(const StarAttitude& /*solution*/) { return StarUpdate::unsupported; }
   virtual AttitudeEstimate estimate() const = 0;
 };
 

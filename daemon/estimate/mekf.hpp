@@ -61,7 +61,7 @@ class Mekf final : public AttitudeEstimator {
 
   // A star camera's solution, valid at its exposure (star_camera_reference.hpp).
   StarUpdate update_star_camera(const StarAttitude& solution);
-  void aid_star_camera(const StarAttitude& solution) override { update_star_camera(solution); }
+  StarUpdate aid_star_camera(const StarAttitude& solution) override { return update_star_camera(solution); }
 
   // Start from a known bias (start-up capture or the persisted, temperature-tagged value).
   void set_gyro_bias(const Eigen::Vector3d& bias_rps, double sigma_rps) override;

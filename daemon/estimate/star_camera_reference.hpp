@@ -49,7 +49,36 @@ struct StarCameraConfig {
   double holdoff_s = 10.0;
 };
 
-enum class StarUpdate : std::uint8_t { applied, gated, reopened, too_old, not_initialised, bad_input };
+// What became of one solution; `unsupported` is an estimator that takes no star camera (the paper's).
+enum class StarUpdate : std::uint8_t {
+  applied,
+  gated,
+  reopened,
+  too_old,
+  not_initialised,
+  bad_input,
+  unsupported
+};
+
+// The outcome as telemetry's star_solution event names it: applied, gated, reopened, too_old or
+// not_used (the estimator could not use it).
+constexpr const char* to_string(StarUpdate u) {
+  switch (u) {
+    case StarUpdate::applied:
+      return "applied";
+    case StarUpdate::gated:
+      return "gated";
+    case StarUpdate::reopened:
+      return "reopened";
+    case StarUpdate::too_old:
+      return "too_old";
+    case StarUpdate::not_initialised:
+    case StarUpdate::bad_input:
+    case StarUpdate::unsupported:
+      break;
+  }
+  return "not_used";
+}
 
 struct StarCameraCounters {
   std::uint32_t applied = 0;

@@ -276,5 +276,16 @@ TEST(MekfStarCamera, OneFalseSolutionDoesNotMoveTheEstimate) {
   EXPECT_EQ(f.estimate().star_camera.too_old, 1u);
 }
 
+TEST(StarCameraReference, OutcomesAreNamedAsTelemetryLogsThem) {
+  using estimate::StarUpdate;
+  EXPECT_STREQ(to_string(StarUpdate::applied), "applied");
+  EXPECT_STREQ(to_string(StarUpdate::gated), "gated");
+  EXPECT_STREQ(to_string(StarUpdate::reopened), "reopened");
+  EXPECT_STREQ(to_string(StarUpdate::too_old), "too_old");
+  for (StarUpdate u : {StarUpdate::not_initialised, StarUpdate::bad_input, StarUpdate::unsupported}) {
+    EXPECT_STREQ(to_string(u), "not_used");
+  }
+}
+
 }  // namespace
 }  // namespace pointing::estimate_test

@@ -10,6 +10,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "daemon/common/write_all.hpp"
+
 namespace pointing::app {
 namespace {
 
@@ -19,16 +21,9 @@ std::string errno_text(const std::string& what, int err) { return what + ": " + 
 std::string write_synced(const std::string& path, const std::string& text) {
   const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) return errno_text("cannot write " + path, errno);
-  std::size_t off = 0;
-  while (off < text.size()) {
-    const ssize_t n = ::write(fd, text.data() + off, text.size() - off);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) {
-      const int err = n < 0 ? errno : EIO;
-      ::close(fd);
-      return errno_text("cannot write " + path, err);
-    }
-    off += static_cast<std::size_t>(n);
+  if (const int err = write_all(fd, text.data(), text.size()); err != 0) {
+    ::close(fd);
+    return errno_text("cannot write " + path, err);
   }
   if (::fsync(fd) != 0) {
     const int err = errno;

@@ -5,6 +5,8 @@
 
 #include <cerrno>
 
+#include "daemon/common/write_all.hpp"
+
 namespace pointing::telemetry {
 
 int PosixLogFileIo::create(const std::string& path, int& fd_out) {
@@ -15,18 +17,7 @@ int PosixLogFileIo::create(const std::string& path, int& fd_out) {
 }
 
 int PosixLogFileIo::write_all(int fd, const void* data, std::size_t n) {
-  const auto* p = static_cast<const char*>(data);
-  while (n > 0) {
-    const ssize_t w = ::write(fd, p, n);
-    if (w < 0) {
-      if (errno == EINTR) continue;
-      return errno;
-    }
-    if (w == 0) return EIO;
-    p += w;
-    n -= static_cast<std::size_t>(w);
-  }
-  return 0;
+  return pointing::write_all(fd, data, n);
 }
 
 int PosixLogFileIo::datasync(int fd) { return ::fdatasync(fd) == 0 ? 0 : errno; }

@@ -151,8 +151,10 @@ std::string find_event(const fs::path& exporter, const fs::path& dir, const std:
                        std::int64_t t_from_mono_ns) {
   if (want.empty()) return {};
   std::vector<std::string> argv{exporter.string(), "log", "export"};
-  for (const auto& e : fs::directory_iterator(dir / "logs")) {
-    if (e.path().extension() == ".ptlm") argv.push_back(e.path().string());
+  // A daemon that never made its removed log directory again leaves none: no event, not an error.
+  std::error_code ec;
+  for (fs::directory_iterator it(dir / "logs", ec), end; !ec && it != end; it.increment(ec)) {
+    if (it->path().extension() == ".ptlm") argv.push_back(it->path().string());
   }
   if (argv.size() == 3) return {};
   argv.push_back("--json");

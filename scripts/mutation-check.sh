@@ -37,5 +37,6 @@ trap cleanup EXIT
 cmake -S "$tree" -B "$out/build" -G Ninja -DCMAKE_BUILD_TYPE=Release \
   -DCMAKE_CXX_COMPILER_LAUNCHER="$(command -v ccache || true)" >"$out/configure.log"
 echo "mutation-check.sh: output in $out" >&2
-exec python3 "$here/scripts/mutation_check.py" --source "$here" --tree "$tree" --tree-build "$out/build" \
+# Not exec: the EXIT trap must remove the scratch worktree afterwards.
+python3 "$here/scripts/mutation_check.py" --source "$here" --tree "$tree" --tree-build "$out/build" \
   --campaign "$campaign" --daemon "$build_dir/bin/pointingd" --out "$out" --only "$only"

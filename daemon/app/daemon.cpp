@@ -332,7 +332,8 @@ nlohmann::json Daemon::sync(const nlohmann::json& request,
   cmd.pointing_model = fit->model;
   auto reply = push(cmd);
   if (const std::string err = alignment_.accept(record, *fit, terms); !err.empty()) {
-    reply["warning"] = "model applied but not yet stored (kept and retried; status.state_dir.unsaved): " + err;
+    reply["warning"] =
+        "model applied but not yet stored (kept and retried; status.state_dir.unsaved): " + err;
   }
   reply["heading_change_deg"] = wrap_pi((place->az_deg - s.boresight_az_deg) * kDegToRad) * kRadToDeg;
   reply["elevation_difference_deg"] = place->el_deg - s.boresight_el_deg;
@@ -348,7 +349,8 @@ nlohmann::json Daemon::sync(const nlohmann::json& request,
 nlohmann::json Daemon::clear_alignment(const std::function<nlohmann::json(OperatorCommand)>& push) {
   auto reply = push({OperatorCommandKind::set_pointing_model});  // all terms zero
   if (const std::string err = alignment_.clear(); !err.empty()) {
-    reply["warning"] = "model cleared but its file not yet removed (retried; status.state_dir.unsaved): " + err;
+    reply["warning"] =
+        "model cleared but its file not yet removed (retried; status.state_dir.unsaved): " + err;
   }
   spdlog::info("pointing model cleared");
   reply["alignment"] = alignment_.status();

@@ -240,7 +240,7 @@ std::int64_t Pipeline::tick(const TickInfo& info) noexcept {
   after_step(info, out, utc_ns);
   const std::int64_t latency_ns = send(out);
   publish_snapshot(est, in, out, target, utc_ns);
-  log_tick(info, out, latency_ns, utc_ns);
+  log_tick(info, est, out, latency_ns, utc_ns);
   return latency_ns;
 }
 
@@ -401,10 +401,10 @@ void Pipeline::snapshot_attitude(const estimate::AttitudeEstimate& est,
                                         : kNotProduced;
 }
 
-void Pipeline::log_tick(const TickInfo& info, const control::ControlOutputs& out, std::int64_t latency_ns,
+void Pipeline::log_tick(const TickInfo& info, const estimate::AttitudeEstimate& est,
+                        const control::ControlOutputs& out, std::int64_t latency_ns,
                         std::int64_t utc_ns) noexcept {
   if (!logger_) return;
-  const estimate::AttitudeEstimate est = estimator_->estimate();
   telemetry::TickRecord r;
   r.t_mono_ns = info.t_wake_ns;
   r.utc_ns = utc_ns;

@@ -80,8 +80,8 @@ class Pipeline : public RtStage {
   void drain_samples(std::int64_t utc_offset_ns) noexcept;
   void drain_star_camera(telemetry::UtcStamp stamp) noexcept;
   void refresh_sky() noexcept;
-  void log_tick(const TickInfo& info, const control::ControlOutputs& out, std::int64_t latency_ns,
-                std::int64_t utc_ns) noexcept;
+  void log_tick(const TickInfo& info, const estimate::AttitudeEstimate& est,
+                const control::ControlOutputs& out, std::int64_t latency_ns, std::int64_t utc_ns) noexcept;
   std::int64_t utc_now(std::int64_t t_mono_ns) const noexcept;
   telemetry::UtcSource utc_source() const noexcept;
 
